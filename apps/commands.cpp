@@ -108,6 +108,7 @@ int run_case(const RunOptions& options, std::ostream& out, std::ostream& err) {
     run.overrides = options.overrides;
     run.resolved_case_text = resolved_case_text(c.kind->name, c.registry, c.values);
     numeric_parameter_vector(c.registry, c.values, run.parameter_names, run.parameter_values);
+    if (run.rank != 0) return 0;  // under mpirun rank 0 alone writes the output and prints
     try {
       write_run_output(out_dir, run);
       if (run.write_fields) run.write_fields(out_dir + "/fields");
@@ -131,6 +132,7 @@ int case_keys(const std::string& prefix, std::ostream& out, std::ostream& err) {
       variants.insert(variants.end(), kind.variants.begin(), kind.variants.end());
       for (const auto& variant : variants) {
         RawCase raw = parse_case_text("kind = \"" + kind.name + "\"\n", "<keys>");
+        for (const auto& row : kind.array_examples) raw.apply_override(row);
         if (!variant.empty()) raw.apply_override(variant);
         ParameterRegistry r;
         kind.declare(raw, r);
@@ -159,6 +161,7 @@ int case_template(const std::string& kind_name, const std::vector<std::string>& 
   return guarded(err, [&]() {
     const CaseKind& kind = find_case_kind(kind_name, "template");
     RawCase raw = parse_case_text("kind = \"" + kind.name + "\"\n", "<template>");
+    for (const auto& row : kind.array_examples) raw.apply_override(row);
     for (const auto& o : overrides) raw.apply_override(o);
     ParameterRegistry r;
     kind.declare(raw, r);

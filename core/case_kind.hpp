@@ -24,6 +24,9 @@ struct CaseKind {
   std::function<RunOutput(const RawCase& raw, const ParameterValues& values, ProgressLine& progress)> run;
   /// Variants listed by `heartemu case keys` and `template` (e.g. "circulation.network=open_loop").
   std::vector<std::string> variants;
+  /// One example row of each array of tables (e.g. "ep.sites[0].name=site0"): a raw case without rows
+  /// declares none of the row's keys, so `case keys` and `case template` apply these to list them.
+  std::vector<std::string> array_examples;
 };
 
 /// Numeric parameters (real and integer) in registry order, for run.h5 and designs.

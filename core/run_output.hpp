@@ -29,6 +29,9 @@ struct RunOutput {
   std::string start_time;           ///< ISO 8601 UTC
   std::string end_time;
   int ranks = 1;
+  /// This process's MPI rank: under mpirun only rank 0 writes the output files and prints the summary
+  /// (set by kinds that run on MPI_COMM_WORLD; the others run serially on each process).
+  int rank = 0;
   report::ReportPage report;
   /// Optional: writes the 3D fields of the run into OUT/fields (called by the CLI after the contract files).
   std::function<void(const std::string& fields_directory)> write_fields;

@@ -472,6 +472,11 @@ RunOutput run_ep(const RawCase& raw, const ParameterValues& values, ProgressLine
   EpResult r = simulate_ep(c, PETSC_COMM_WORLD, &progress);
   progress.finish();
   out.ranks = fe::comm_size(PETSC_COMM_WORLD);
+  out.rank = fe::comm_rank(PETSC_COMM_WORLD);  // only rank 0 writes (PETSc may be finalised by then)
+  if (out.rank != 0) {  // the result (activation times, series) is gathered on rank 0 alone
+    out.end_time = utc_now();
+    return out;
+  }
   out.series = r.series;
   out.biomarkers = ep_biomarkers(c, r);
   out.solver_statistics = r.statistics;
@@ -551,10 +556,8 @@ void write_ep_fields(const std::string& directory, const EpCase& c, const EpResu
   mesh::PictureView view;
   view.edges = false;
   view.title = "activation time [ms]";
-  std::vector<double> shown = r.activation_time;
-  double t_max = 0;
-  for (double t : shown) if (std::isfinite(t)) t_max = std::max(t_max, t);
-  for (double& t : shown) if (!std::isfinite(t)) t = t_max;
+  view.no_value_label = "not activated";  // non-conductive regions and nodes never reached: grey
+  const std::vector<double>& shown = r.activation_time;
   mesh::PictureView cut = view;
   cut.clip_normal = {0.0, 1.0, 0.0};
   cut.clip_offset = c.mesh.kind == "niederer_slab" ? 0.5 * c.mesh.slab_Ly * 1e-3 : 0.0;
@@ -574,12 +577,14 @@ CaseKind ep_case_kind() {
   kind.description =
       "Cardiac electrophysiology: monodomain (TTP06/CRN, P1/P2, IMEX BDF1/BDF2, ICI/SVI, PETSc CG+AMG),\n"
       "anisotropic eikonal and reaction-eikonal, with impulse sites, a fast endocardial layer and LBBB.\n"
-      "Units: mm, ms, mV, S/m. Fields in OUT/fields/ (ep.xdmf, activation.svg).";
+      "Units: mm, ms, mV, S/m. Fields in OUT/fields/ (ep.xdmf, activation.svg).\n"
+      "Impulse sites: one [[ep.sites]] table per site (keys ep.sites[i].*; shown with one example site).";
   kind.declare = [](const RawCase& raw, ParameterRegistry& registry) { declare_ep_case(raw, registry); };
   kind.run = [](const RawCase& raw, const ParameterValues& values, ProgressLine& progress) {
     return run_ep(raw, values, progress);
   };
   kind.variants = {"ep.method=eikonal", "ep.method=reaction_eikonal"};
+  kind.array_examples = {"ep.sites[0].name=site0"};  // lists the ep.sites[i].* keys
   return kind;
 }
 

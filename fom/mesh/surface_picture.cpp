@@ -163,17 +163,29 @@ std::string scalar_svg(const TetMesh& m, const std::vector<double>& values, cons
   for (std::size_t f = 0; f < m.n_triangles(); ++f)
     tri.push_back({m.triangles[3 * f], m.triangles[3 * f + 1], m.triangles[3 * f + 2]});
   if (tri.empty()) tri = picture_faces(m);
-  const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-  const double a = *lo, b = std::max(*hi, a + 1e-300);
+  double a = std::numeric_limits<double>::infinity(), hi = -a;
+  for (double v : values)
+    if (std::isfinite(v)) {
+      a = std::min(a, v);
+      hi = std::max(hi, v);
+    }
+  if (!std::isfinite(a)) a = hi = 0.0;
+  const double b = std::max(hi, a + 1e-300);
+  const Rgb none = hex(kNoValueColour);
+  bool any_none = false;
   std::vector<Face> faces;
   for (const auto& t : tri) {
     const double v = (values[t[0]] + values[t[1]] + values[t[2]]) / 3.0;
-    faces.push_back({t, colour_map((v - a) / (b - a))});
+    const bool has_value = std::isfinite(v);
+    any_none = any_none || !has_value;
+    faces.push_back({t, has_value ? colour_map((v - a) / (b - a)) : none});
   }
   char lo_text[64], hi_text[64];
   std::snprintf(lo_text, sizeof lo_text, "%s = %.3g", label.c_str(), a);
   std::snprintf(hi_text, sizeof hi_text, "%s = %.3g", label.c_str(), b);
-  return render(m, faces, view, {{lo_text, colour_map(0.0)}, {hi_text, colour_map(1.0)}});
+  std::vector<std::pair<std::string, Rgb>> legend = {{lo_text, colour_map(0.0)}, {hi_text, colour_map(1.0)}};
+  if (any_none) legend.emplace_back(view.no_value_label, none);
+  return render(m, faces, view, legend);
 }
 
 std::string combine_svgs(const std::vector<std::string>& pictures, int width, int height) {

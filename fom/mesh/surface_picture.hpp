@@ -22,13 +22,20 @@ struct PictureView {
   std::array<double, 3> clip_normal = {0.0, 0.0, 0.0};
   double clip_offset = 0.0;
   bool edges = true;  ///< draw triangle edges
+  /// scalar_svg: legend text of the faces without a value (a non-finite vertex value), drawn grey.
+  std::string no_value_label = "no value";
 };
+
+/// Colour of the faces without a value in scalar_svg (grey; shaded like every face).
+inline constexpr const char* kNoValueColour = "#8c8c8c";
 
 /// SVG of the boundary triangles coloured by tag.
 std::string surface_svg(const TetMesh& mesh, const PictureView& view);
 
-/// SVG of the boundary triangles coloured by a vertex scalar (blue → red over [min, max]), with the
-/// given label; the mesh exterior faces are used when the mesh has no tagged triangles.
+/// SVG of the boundary triangles coloured by a vertex scalar (blue → red over [min, max] of the finite
+/// values), with the given label; the mesh exterior faces are used when the mesh has no tagged
+/// triangles. Faces with a non-finite (NaN or infinite) vertex value are drawn in kNoValueColour and
+/// get the legend entry view.no_value_label (e.g. never-activated, non-conductive tissue).
 std::string scalar_svg(const TetMesh& mesh, const std::vector<double>& vertex_values, const std::string& label,
                        const PictureView& view);
 

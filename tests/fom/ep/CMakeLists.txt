@@ -22,10 +22,16 @@ set_tests_properties(ep_niederer_finer_levels PROPERTIES LABELS "verification;sl
 add_test(NAME ep_monodomain_variants_slow
   COMMAND ep_verify_monodomain_variants --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_*)
 set_tests_properties(ep_monodomain_variants_slow PROPERTIES LABELS "verification;slow" TIMEOUT 3600)
+heartemu_add_gtest(ep_test_pictures SOURCES test_ep_pictures.cpp LINKS heartemu_ep LABELS unit)
 heartemu_add_gtest(ep_verify_conduction_system SOURCES verify_conduction_system.cpp LINKS heartemu_ep
   LABELS verification)
 if(TARGET heartemu)
   heartemu_add_gtest(ep_test_cli SOURCES test_ep_cli.cpp LINKS LABELS verification)
   target_compile_definitions(ep_test_cli PRIVATE HEARTEMU_EXE="$<TARGET_FILE:heartemu>")
   add_dependencies(ep_test_cli heartemu)
+  # `mpirun -n 2 heartemu run`: rank 0 alone writes the output (launches mpiexec itself; label mpi).
+  heartemu_add_gtest(ep_test_cli_mpi SOURCES test_ep_cli_mpi.cpp LINKS LABELS "mpi;verification")
+  target_compile_definitions(ep_test_cli_mpi PRIVATE HEARTEMU_EXE="$<TARGET_FILE:heartemu>"
+    HEARTEMU_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(ep_test_cli_mpi heartemu)
 endif()

@@ -2,7 +2,8 @@
 // run.h5, report.html with the activation map) and the fields (fields/ep.xdmf + ep.h5,
 // fields/activation.svg, and fields/calcium.h5 for reaction-eikonal with ep.calcium.write); the
 // eikonal Land LV at h = 1 mm gives AT_epi_apex within 4 % of 5 ms (3.4 % measured at this h);
-// an unknown ep key exits with status 2.
+// an unknown ep key exits with status 2; `case keys` and `case template` list the [[ep.sites]] keys
+// (ep.sites[i].*) and the template is a valid case.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -27,6 +28,13 @@ std::string read(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// Runs the CLI with stdout into `file`; returns the exit status.
+int run_into(const std::string& arguments, const fs::path& file) {
+  const std::string command = std::string(HEARTEMU_EXE) + " " + arguments + " > " + file.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 double json_number(const std::string& json, const std::string& key) {
@@ -70,4 +78,26 @@ TEST(EpCli, UnknownKeyIsAnInputError) {
   EXPECT_EQ(run("run " + kSource + "/cases/benchmarks/niederer2011.toml --set ep.no_such_key=1 --out " +
                 (fs::temp_directory_path() / "heartemu_ep_cli_bad").string()),
             2);
+}
+
+TEST(EpCli, KeysAndTemplateListTheImpulseSites) {
+  const fs::path keys = fs::temp_directory_path() / "heartemu_ep_cli_keys.txt";
+  ASSERT_EQ(run_into("case keys ep.sites", keys), 0) << read(keys);
+  const std::string listed = read(keys);
+  for (const char* k : {"name", "shape", "x", "y", "z", "radius", "boundary", "time", "duration", "current", "on"})
+    EXPECT_NE(listed.find(std::string("ep.sites[0].") + k + "  "), std::string::npos) << k << "\n" << listed;
+  EXPECT_NE(listed.find("[uA/mm^3]"), std::string::npos);
+  const fs::path tmpl = fs::temp_directory_path() / "heartemu_ep_template.toml";
+  ASSERT_EQ(run_into("case template ep", tmpl), 0) << read(tmpl);
+  const std::string text = read(tmpl);
+  const auto header = text.find("\n[[ep.sites]]\n");
+  ASSERT_NE(header, std::string::npos) << text;
+  for (const char* k : {"\nname = \"site0\"", "\nshape = \"sphere\"", "\nradius = ", "\ncurrent = 50"})
+    EXPECT_NE(text.find(k, header), std::string::npos) << k;
+  // The template (one example site) is itself a valid case.
+  const fs::path check = fs::temp_directory_path() / "heartemu_ep_template_check.txt";
+  EXPECT_EQ(run_into("case check " + tmpl.string(), check), 0) << read(check);
+  fs::remove(keys);
+  fs::remove(tmpl);
+  fs::remove(check);
 }
