@@ -1,12 +1,13 @@
 // ep_benchmark: cost of the electrophysiology solvers on the Niederer slab (benchmarks.md §1).
-//   build/benchmarks/ep_benchmark [--dx 0.2] [--dt 0.01] [--steps 200] [--pc hypre,gamg,jacobi]
+//   build/benchmarks/ep_benchmark [--dx 0.2] [--dt 0.01] [--steps 200] [--pc hypre,gamg,jacobi] [--no-eikonal]
 //   mpiexec -n 2 build/benchmarks/ep_benchmark ...
 // Prints, per preconditioner, the monodomain wall time per step, per step and DOF, its split into the
 // reaction (TTP06 Rush–Larsen at every node, one tight loop per model) and the diffusion (right-hand
 // side, CG solve, scatters), the CG iterations per step; then, on rank 0 alone, the eikonal solve on
 // the same mesh and the reaction-eikonal calcium transients of every node over 500 ms (shifted and,
 // over a shorter window, per-node). Timing starts after the set-up (mesh, assembly, AMG set-up) and
-// covers `steps` steps from t = 0 (the stimulus phase included). docs/models/electrophysiology.md §6.
+// covers `steps` steps from t = 0 (the stimulus phase included). `--no-eikonal` skips the eikonal part
+// (benchmarks/run_ep_fenicsx.sh compares the monodomain with FEniCSx). docs/models/electrophysiology.md §6.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +47,9 @@ int main(int argc, char** argv) {
   double dx = 0.2, dt = 0.01;
   long steps = 200;
   std::string pcs = "hypre,gamg,jacobi";
+  bool eikonal = true;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--no-eikonal")) eikonal = false;
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--dx")) dx = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--dt")) dt = std::atof(argv[++i]);
@@ -114,7 +118,7 @@ int main(int argc, char** argv) {
                   1e3 * wall / steps, 1e9 * wall / steps / dofs, 1e3 * r_max / steps, 1e3 * d_max / steps,
                   double(solver.statistics().krylov_iterations) / steps);
   }
-  if (rank == 0) {
+  if (rank == 0 && eikonal) {
     // Eikonal on the same mesh (serial), from the stimulus cube, default velocities (the cost hardly
     // depends on them).
     ep::EikonalSolver eik(serial, tissue.cell_velocity, tissue.cell_active);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/errors.hpp"
 #include "fom/fe/assembly.hpp"
@@ -32,6 +33,19 @@ Monodomain::Monodomain(const fe::FunctionSpace& space, const std::vector<std::ar
     throw std::invalid_argument("Monodomain: one tensor and one flag per local cell");
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = node_kind.size();
+  {
+    const PetscInt first = space.first_owned_dof(), n_owned = space.n_owned_dofs();
+    std::vector<PetscInt> owner_slot(n, -1);
+    for (PetscInt c = 0; c < space.n_cells(); ++c)
+      for (int j = 0; j < space.nodes_per_cell(); ++j) {
+        const PetscInt g = space.global_dofs(c)[j] - first;
+        if (g >= 0 && g < n_owned) owner_slot[space.local_dofs(c)[j]] = g;
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      if (owner_slot[i] >= 0) owned_map_.emplace_back(static_cast<PetscInt>(i), owner_slot[i]);
+    if (static_cast<PetscInt>(owned_map_.size()) != n_owned)
+      throw std::logic_error("Monodomain: an owned dof belongs to no local cell");
+  }
   v_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     if (const double* y = ionic_.state(i)) v_[i] = y[IonicField::potential_index(node_kind[i])];
@@ -158,12 +172,11 @@ fe::KrylovSolver Monodomain::make_solver(Mat A) {
 PetscInt Monodomain::n_global_dofs() const { return space_.n_global_dofs(); }
 
 void Monodomain::local_to_global(const std::vector<double>& local, Vec out) const {
+  // The owned entries of `local` (what DMLocalToGlobal with INSERT_VALUES copies), written directly.
   PetscScalar* a;
-  HEARTEMU_PETSC(VecGetArray(local_, &a));
-  for (std::size_t i = 0; i < local.size(); ++i) a[i] = local[i];
-  HEARTEMU_PETSC(VecRestoreArray(local_, &a));
-  HEARTEMU_PETSC(DMLocalToGlobalBegin(space_.dm(), local_, INSERT_VALUES, out));
-  HEARTEMU_PETSC(DMLocalToGlobalEnd(space_.dm(), local_, INSERT_VALUES, out));
+  HEARTEMU_PETSC(VecGetArray(out, &a));
+  for (const auto& [i, g] : owned_map_) a[g] = local[i];
+  HEARTEMU_PETSC(VecRestoreArray(out, &a));
 }
 
 void Monodomain::potential_global(Vec out) const { local_to_global(v_, out); }

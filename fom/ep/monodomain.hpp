@@ -24,6 +24,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fom/ep/ionic_field.hpp"
@@ -96,6 +97,9 @@ class Monodomain {
   fe::KrylovSolver ksp1_, ksp2_;
   fe::Vector V_, rhs_, w_, Lsvi_, Lsvi_old_, load_old_, local_;
   std::vector<double> v_, v_old_, f_, f_old_, s_old_, at_;
+  /// (local-vector offset, offset in the owned part of a global vector) of every owned dof: the
+  /// local-to-global copy without DMLocalToGlobal, whose INSERT_VALUES path visits every mesh point.
+  std::vector<std::pair<PetscInt, PetscInt>> owned_map_;
   double t_ = 0.0;
   MonodomainStatistics stats_;
   std::string pc_used_;
