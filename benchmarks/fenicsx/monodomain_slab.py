@@ -161,13 +161,18 @@ def main():
     t_reaction = comm.allreduce(t_reaction, op=MPI.MAX)
     t_diffusion = comm.allreduce(t_diffusion, op=MPI.MAX)
 
-    # Activation times at the benchmark points (owned dofs at the point).
+    # Activation times at the benchmark points: the nearest dof, ties broken towards the smallest
+    # (z, y, x) as heartemu's nearest_vertex does in its serial (x fastest) vertex order.
     x = V.tabulate_dof_coordinates()[:n_owned]
     at_points = []
     for p in niederer_points():
-        d = np.linalg.norm(x - np.array(p), axis=1)
-        local = at[np.argmin(d)] if n_owned and d.min() < 1e-6 else np.inf
-        at_points.append(comm.allreduce(local, op=MPI.MIN))
+        best = (np.inf, 0.0, 0.0, 0.0, np.inf)
+        if n_owned:
+            d = np.round(np.linalg.norm(x - np.array(p), axis=1), 9)
+            tied = np.flatnonzero(d == d.min())
+            i = tied[np.lexsort((x[tied, 0], x[tied, 1], x[tied, 2]))[0]]
+            best = (d[i], x[i, 2], x[i, 1], x[i, 0], at[i])
+        at_points.append(min(comm.allgather(best))[4])
     if rank == 0:
         print(f"fenicsx monodomain_slab: dolfinx {dolfinx.__version__}, dx {args.dx:g} mm, dt {dt:g} ms, "
               f"{n_global} dofs, {domain.topology.index_map(tdim).size_global} cells, {comm.size} rank(s), "
