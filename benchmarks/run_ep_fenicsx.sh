@@ -44,6 +44,10 @@ trap 'rm -rf "$LOG"' EXIT
 echo "Niederer slab dx $DX mm, dt $DT ms, $STEPS steps from t = 0 (stimulus included); set-up excluded"
 printf '%-6s %-9s %10s %10s %12s %12s %9s %9s\n' ranks code setup_s ms/step reaction_ms diffusion_ms its/step ratio
 for r in $RANKS; do
+  if [[ "$r" -gt 1 ]] && ! command -v mpirun > /dev/null; then
+    echo "$r ranks: no mpirun here (skipped)"
+    continue
+  fi
   L="$(launcher "$r")"
   # shellcheck disable=SC2086
   $L "$BENCH" --dx "$DX" --dt "$DT" --steps "$STEPS" --pc hypre --no-eikonal > "$LOG/he_$r.txt"
