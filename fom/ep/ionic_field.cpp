@@ -1,6 +1,9 @@
 #include "fom/ep/ionic_field.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+
+#include "fom/ep/ttp06_block.hpp"
 
 namespace heartemu::ep {
 
@@ -67,16 +70,31 @@ const double* IonicField::state(std::size_t node) const {
 void IonicField::react(double dt, const double* v, const double* s, double* f) {
   for (std::size_t i = 0; i < kind_.size(); ++i)
     if (kind_[i] == IonicKind::none) f[i] = 0.0;
+  // TTP06: blocks of kTtp06Block nodes transposed to structure-of-arrays for the vectorised step
+  // (ttp06_block.hpp; the same step as ttp06_rush_larsen_step); a short last block is padded with
+  // copies of its last node.
+  constexpr std::size_t B = kTtp06Block, n = cell::ttp06::n_states;
+  double block[n * B], stimulus[B];
   for (int g = 0; g < 3; ++g) {
     const cell::Ttp06Parameters& p = ttp06_[g];
     const std::vector<std::size_t>& nodes = nodes_[g];
-    double* y = states_[g].data();
-    constexpr std::size_t n = cell::ttp06::n_states;
-    for (std::size_t k = 0; k < nodes.size(); ++k, y += n) {
-      const std::size_t i = nodes[k];
-      y[cell::ttp06::V] = v[i];
-      cell::ttp06_rush_larsen_step(p, y, dt, -s[i]);
-      f[i] = (y[cell::ttp06::V] - v[i]) / dt;
+    double* states = states_[g].data();
+    for (std::size_t b0 = 0; b0 < nodes.size(); b0 += B) {
+      const std::size_t nb = std::min(B, nodes.size() - b0);
+      for (std::size_t k = 0; k < B; ++k) {
+        const std::size_t slot = b0 + std::min(k, nb - 1), i = nodes[slot];
+        const double* y = states + slot * n;
+        for (std::size_t c = 0; c < n; ++c) block[c * B + k] = y[c];
+        block[cell::ttp06::V * B + k] = v[i];
+        stimulus[k] = -s[i];
+      }
+      ttp06_rush_larsen_block(p, block, nb, dt, stimulus);
+      for (std::size_t k = 0; k < nb; ++k) {
+        const std::size_t i = nodes[b0 + k];
+        double* y = states + (b0 + k) * n;
+        for (std::size_t c = 0; c < n; ++c) y[c] = block[c * B + k];
+        f[i] = (y[cell::ttp06::V] - v[i]) / dt;
+      }
     }
   }
   {

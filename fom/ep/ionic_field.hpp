@@ -3,7 +3,8 @@
 /// The ionic state of every node of a tissue: nodes are grouped by ionic model (TTP06 endo/mid/epi,
 /// CRN) and each group stores its states contiguously (node-major, n_states doubles per node), so the
 /// reaction step is one tight loop per group calling the model's Rush–Larsen step directly
-/// (ttp06_rush_larsen_step / crn_rush_larsen_step: no virtual call, no allocation).
+/// (TTP06: the vectorised block step of ttp06_block.hpp over blocks of nodes; CRN: crn_rush_larsen_step;
+/// no virtual call, no allocation).
 ///
 /// The reaction step of the IMEX scheme, at each node i with potential V_i^n and applied-current
 /// density s_i [mV/ms, = I_app/(χ C_m)]:

@@ -3,12 +3,14 @@
 // (up to the sub-step phase of the trigger), and each transient peaks after its activation time.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "fom/ep/ionic_field.hpp"
 #include "fom/ep/reaction_eikonal.hpp"
+#include "fom/ep/ttp06_block.hpp"
 
 using namespace heartemu;
 
@@ -35,6 +37,41 @@ TEST(IonicField, ReactEqualsTheModelStep) {
     models[i]->step(y.data(), 0.02, -s[i]);
     for (std::size_t k = 0; k < y.size(); ++k) EXPECT_NEAR(field.state(i)[k], y[k], 1e-12 * (1 + std::abs(y[k])));
   }
+}
+
+TEST(IonicField, VectorisedBlockEqualsTheNodeWiseStep) {
+  // States along a paced action potential (upstroke, plateau, repolarisation, rest; V both sides of the
+  // -40 mV switch of the Na gates) for each cell type, with and without stimulus: one block step
+  // against ttp06_rush_larsen_step node by node.
+  const cell::Ttp06CellType types[3] = {cell::Ttp06CellType::endo, cell::Ttp06CellType::mid,
+                                        cell::Ttp06CellType::epi};
+  constexpr std::size_t B = ep::kTtp06Block, n = cell::ttp06::n_states;
+  double worst = 0.0;
+  for (const auto type : types) {
+    const auto p = cell::Ttp06Parameters::for_cell_type(type);
+    auto y = cell::ttp06_initial_state(type);
+    std::vector<std::array<double, n>> samples;
+    for (int k = 0; k < 40000; ++k) {
+      cell::ttp06_rush_larsen_step(p, y.data(), 0.01, k < 100 ? -52.0 : 0.0);
+      if (k % 97 == 0) samples.push_back(y);
+    }
+    for (std::size_t b0 = 0; b0 + B <= samples.size(); b0 += B) {
+      double block[n * B], stimulus[B];
+      for (std::size_t k = 0; k < B; ++k) {
+        for (std::size_t c = 0; c < n; ++c) block[c * B + k] = samples[b0 + k][c];
+        stimulus[k] = k % 3 == 0 ? -52.0 : 0.0;
+      }
+      ep::ttp06_rush_larsen_block(p, block, B, 0.02, stimulus);
+      for (std::size_t k = 0; k < B; ++k) {
+        auto ref = samples[b0 + k];
+        cell::ttp06_rush_larsen_step(p, ref.data(), 0.02, stimulus[k]);
+        for (std::size_t c = 0; c < n; ++c)
+          worst = std::max(worst, std::abs(block[c * B + k] - ref[c]) / (1.0 + std::abs(ref[c])));
+      }
+    }
+  }
+  std::printf("block vs node-wise TTP06 step: max relative difference %.3g\n", worst);
+  EXPECT_LE(worst, 1e-12);
 }
 
 TEST(ReactionEikonal, ShiftedEqualsPerNode) {
