@@ -54,10 +54,12 @@ std::string describe_json(const surrogate::EmulatorModel& m, const std::string& 
     const auto& in = m.inputs[i];
     o << (i ? ",\n" : "\n") << "    {\"key\": " << quote_string(in.key) << ", \"unit\": " << quote_string(in.unit)
       << ", \"training_range\": [" << format_number_exact(in.min) << ", " << format_number_exact(in.max)
-      << "], \"reference\": " << format_number_exact(in.reference) << ", \"meaning\": " << quote_string(in.meaning) << "}";
+      << "], \"reference\": " << format_number_exact(in.reference) << ", \"meaning\": " << quote_string(in.meaning)
+      << ", \"learned\": " << (in.learned ? "true" : "false") << "}";
   }
   o << "\n  ],\n  \"free_inputs\": " << quote_string("every other key of kind " + m.kind +
-                                                     " (heartemu case keys), e.g. circulation.*: the 0D circulation runs live")
+                                                     " (heartemu case keys): the crossbridge parameters and the wall are exact, and circulation.* runs live; "
+                                                     "inputs with learned = false are such exact keys that the training design varied")
     << ",\n  \"chambers\": [";
   for (std::size_t c = 0; c < m.chambers.size(); ++c) {
     const auto& ch = m.chambers[c];
@@ -139,7 +141,9 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
         print_map(r.biomarkers, out);
         out << "\n" << r.beats << " beats" << (r.converged ? " (limit cycle)" : " (NOT converged)") << ", "
             << format_number(1e3 * r.seconds_per_beat) << " ms per heartbeat ("
-            << format_number(r.T_HB / r.seconds_per_beat) << "x real time)\nreport: "
+            << format_number(r.T_HB / r.seconds_per_beat) << "x real time; "
+            << format_number(static_cast<double>(r.rhs_evaluations) / std::max(1L, r.steps)) << " circulation rhs and "
+            << format_number(static_cast<double>(r.newton_iterations) / std::max(1L, r.steps)) << " Newton iterations per step)\nreport: "
             << std::filesystem::absolute(dir + "/report.html").lexically_normal().string() << "\n";
       }
       return 0;

@@ -84,7 +84,7 @@ std::string model_json(const EmulatorModel& m) {
     const auto& in = m.inputs[i];
     o << (i ? ",\n" : "\n") << "    {\"key\": " << quote_string(in.key) << ", \"unit\": " << quote_string(in.unit)
       << ", \"min\": " << num(in.min) << ", \"max\": " << num(in.max) << ", \"reference\": " << num(in.reference)
-      << ", \"meaning\": " << quote_string(in.meaning) << "}";
+      << ", \"meaning\": " << quote_string(in.meaning) << ", \"learned\": " << (in.learned ? "true" : "false") << "}";
   }
   o << "\n  ],\n  \"chambers\": [";
   for (std::size_t c = 0; c < m.chambers.size(); ++c) {
@@ -100,19 +100,15 @@ std::string model_json(const EmulatorModel& m) {
       o << (a ? ", " : "") << "{\"key\": " << quote_string(ch.spread[a].key) << ", \"weight\": " << num(ch.spread[a].weight) << "}";
     }
     o << "],\n      \"segments_key\": " << quote_string(ch.segments_key) << ",\n      \"decays\": " << numbers(ch.decays);
-    o << ",\n      \"tension_key\": " << quote_string(ch.tension_key) << ",\n      \"tension_reference\": "
-      << num(ch.tension_reference) << ",\n      \"tension_scale\": " << num(ch.tension_scale)
-      << ",\n      \"lambda_mean\": " << num(ch.lambda_mean) << ", \"lambda_std\": " << num(ch.lambda_std)
-      << ", \"rate_std\": " << num(ch.rate_std) << ",\n      \"latent\": " << ch.latent
+    o << ",\n      \"drive_scale\": " << num(ch.drive_scale) << ", \"permissivity_scale\": " << num(ch.permissivity_scale)
+      << ",\n      \"latent\": " << ch.latent
       << ", \"harmonics\": " << ch.harmonics << ", \"time_scale\": " << num(ch.time_scale) << ",\n      \"layers\": [";
     for (std::size_t l = 0; l < ch.layers.size(); ++l) {
       const auto& L = ch.layers[l];
       o << (l ? ",\n" : "\n") << "        {\"rows\": " << L.rows << ", \"cols\": " << L.cols << ", \"W\": " << numbers(L.W)
         << ", \"b\": " << numbers(L.b) << "}";
     }
-    o << "\n      ],\n      \"readout_w\": " << numbers(ch.readout_w) << ",\n      \"readout_v\": " << numbers(ch.readout_v) << ", \"readout_b\": " << num(ch.readout_b)
-      << ",\n      \"length_alpha\": " << num(ch.length_alpha) << ", \"length_beta\": " << num(ch.length_beta)
-      << "\n    }";
+    o << "\n      ]\n    }";
   }
   o << "\n  ],\n  \"dataset\": " << string_map(m.dataset, "  ") << ",\n  \"training\": " << string_map(m.training, "  ")
     << ",\n  \"errors\": {";
@@ -144,7 +140,9 @@ EmulatorModel parse_model(const std::string& text_in, const std::string& label) 
     throw InputError(label + ": not an emulator model (format \"" + std::string(kModelFormat) + "\" expected)");
   }
   if (static_cast<int>(root.number_or("format_version", 0)) != kModelFormatVersion) {
-    throw InputError(label + ": unsupported emulator format_version");
+    throw InputError(label + ": emulator format_version " + format_number(root.number_or("format_version", 0)) +
+                     " is not supported (this build reads version " + std::to_string(kModelFormatVersion) +
+                     "; retrain the model with `heartemu train`)");
   }
   EmulatorModel m;
   m.name = text(root, "name", label);
@@ -160,6 +158,7 @@ EmulatorModel parse_model(const std::string& text_in, const std::string& label) 
     i.max = number(in, "max", label);
     i.reference = number(in, "reference", label);
     i.meaning = in.string_or("meaning", "");
+    i.learned = !in.has("learned") || in.at("learned").boolean;
     m.inputs.push_back(i);
   }
   for (const auto& cv : member(root, "chambers", label).items) {
@@ -173,12 +172,8 @@ EmulatorModel parse_model(const std::string& text_in, const std::string& label) 
     for (const auto& a : member(cv, "spread", where).items) c.spread.push_back({text(a, "key", where), number(a, "weight", where)});
     c.segments_key = text(cv, "segments_key", where);
     c.decays = number_list(cv, "decays", where);
-    c.tension_key = text(cv, "tension_key", where);
-    c.tension_reference = number(cv, "tension_reference", where);
-    c.tension_scale = number(cv, "tension_scale", where);
-    c.lambda_mean = number(cv, "lambda_mean", where);
-    c.lambda_std = number(cv, "lambda_std", where);
-    c.rate_std = number(cv, "rate_std", where);
+    c.drive_scale = number(cv, "drive_scale", where);
+    c.permissivity_scale = number(cv, "permissivity_scale", where);
     c.latent = static_cast<int>(number(cv, "latent", where));
     c.harmonics = static_cast<int>(number(cv, "harmonics", where));
     c.time_scale = number(cv, "time_scale", where);
@@ -196,16 +191,9 @@ EmulatorModel parse_model(const std::string& text_in, const std::string& label) 
       cols = L.rows;
       c.layers.push_back(std::move(L));
     }
-    if (c.layers.empty() || cols != c.latent) throw InputError(where + " " + c.name + ": output layer must have latent rows");
-    c.readout_w = number_list(cv, "readout_w", where);
-    c.readout_v = number_list(cv, "readout_v", where);
-    c.readout_b = number(cv, "readout_b", where);
-    c.length_alpha = number(cv, "length_alpha", where);
-    c.length_beta = number(cv, "length_beta", where);
-    if (c.readout_v.size() != static_cast<std::size_t>(c.input_size() - c.latent - 2)) {
-      throw InputError(where + " " + c.name + ": readout_v size");
+    if (c.layers.empty() || cols != 2 * c.latent) {
+      throw InputError(where + " " + c.name + ": the output layer must have 2 x latent rows (gate targets and rates)");
     }
-    if (c.readout_w.size() != static_cast<std::size_t>(c.latent)) throw InputError(where + " " + c.name + ": readout size");
     m.chambers.push_back(std::move(c));
   }
   if (root.has("dataset")) {

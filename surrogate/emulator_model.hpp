@@ -1,23 +1,42 @@
 #pragma once
 /// @file emulator_model.hpp
-/// The emulator model file (docs/emulators.md §2): the weights of one latent neural ODE per heart
-/// chamber and the metadata that make it usable and checkable on its own.
+/// The emulator model file (docs/emulators.md §2, format version 2): per heart chamber, a latent
+/// neural ODE standing for the regulatory units (RU) of the FOM's RDQ20-MF segments, and the
+/// metadata that make the model usable and checkable on its own.
 ///
-/// Per chamber X (LV, RV, LA, RA) a latent state z ∈ R^m evolves, on the fixed step dt, as
-///   z_{n+1} = z_n + (dt/τ) N(z_n, u_n),   u_n = [(λ_n − λ̄)/s_λ, λ̇_n/s_λ̇, sin/cos(2πk φ_n), θ̂]
-/// with λ_n = λ_f(V_n) the fibre stretch of the chamber's one-fibre geometry, λ̇_n the backward
-/// difference (λ_n − λ_{n−1})/dt, φ_n = ((t_n − t_act) mod T_HB)/T_HB the beat phase since the
-/// chamber's activation (t_act = Σ w_j θ_j over the conduction keys), k = 1..K harmonics, s_i,n the
-/// time since the activation of wall segment i (activation features with decay times τ_j, a basis
-/// for the calcium transient that drives the FOM's RDQ20 segments), and θ̂ the
-/// chamber's parameters mapped to [−1, 1] over their training ranges. N is an MLP (tanh hidden
-/// layers, linear output). The active fibre tension is read out linearly and scaled by the
-/// tension key (RDQ20's T_a is proportional to a_XB):
-///   T_a = T_scale (θ_T/θ_T,ref) (w·z + v·x + b)(1 + α ℓ + β ℓ²),  ℓ = (λ_f(V) − λ̄)/s_λ   [kPa]
-/// (x: the inputs known ahead of the step: phase, activation features, θ̂)
-/// and the chamber pressure is that of the FOM's one-fibre wall (fom/lumped/one_fibre.hpp):
-///   p = (σ_pas(λ_f(V)) + T_a) ln(1 + V_wall/V)/3     [kPa → mmHg]
-/// so the 0D circulation closes the loop at query time with its own, free parameters.
+/// Why this split. In RDQ20-MF the 16 RU states (calcium binding, tropomyosin cooperativity: the
+/// stiff, nonlinear, costly part) feel the sarcomere only through K_d(SL) and drive the crossbridges
+/// only through the raw permissivity P(t); the total crossbridge moments μ0 = μ0_P + μ0_N and
+/// μ1 = μ1_P + μ1_N obey two linear ODEs (the P↔N transfer terms cancel in the sums, r being the
+/// same in both zones), and the tension is linear in μ1:
+///   dμ0/dt = P μ0_fP − r μ0,   dμ1/dt = P μ1_fP − r μ1 − v μ0,   r = r0 + α|v|,   v = −dλ_f/dt
+///   T_a = a_XB μ1 f_SO(SL0 λ_f)                                        [kPa]
+/// (rdq20_model.hpp; the mean over wall segments is exact too, since all segments of a chamber share
+/// λ_f). The emulator learns P̄(t) (the mean over the segments) and keeps these two ODEs, f_SO and the
+/// one-fibre wall exactly, with the case's own crossbridge parameters (a_XB, r0, α, μ0_fP, μ1_fP,
+/// SL0): the force-length and force-velocity feedback that stabilises the closed loop is the FOM's,
+/// and those parameters are exact inputs that need no training. Same split as the ANN-emulated RU
+/// of Regazzoni, Dedè, Quarteroni, CMAME 370:113268 (2020).
+///
+/// The learned part, per chamber, on the fixed step dt:
+///   [o_a, o_k] = N(z_n, u_n),   u_n = [z_n, min(d_n/d_s, 1.5), sin/cos(2πk φ_n), e_j(t_n), θ̂]
+///   z_{n+1,i} = z_{n,i} + (1 − exp(−k_i dt)) (a_i − z_{n,i}),  a = σ(o_a),  k = softplus(o_k)/τ
+///   P̄_n = z_{n,0}
+/// a gated (continuous-time GRU-like) update: each latent state relaxes toward a target a_i ∈ (0, 1)
+/// at a positive rate k_i, exactly integrated over the step, so z stays in [0, 1]^m, the update is
+/// stable at any step and any input, and the permissivity is bounded like the FOM's. (Format 2's
+/// first trial, z += (dt/τ) N with a linear readout, fitted the teacher-forced permissivity to 3–13 %
+/// but left the closed loop in spurious states: an atrium stuck at P = 0, dilated to 200 mL.)
+/// with the calcium drive d_n = c̄(t_n)/K_d(SL0 λ_f(V_n)): in RDQ20-MF the RU see calcium and the
+/// sarcomere only through the binding rate k_on c = Koff c/K_d(SL), K_d(SL) = Kd0 + αKd (SL − 2.15),
+/// so this one input carries the calcium transient (c̄ the mean [Ca2+]_i of the segments: the FOM's
+/// own ionic transient shifted by the segment activation times), the length-dependent activation
+/// and the parameters Kd0, αKd exactly; its variation over a design in Kd0 teaches N the length
+/// sensitivity that pins the chamber's operating volume. φ_n is the beat phase since the chamber's
+/// activation (t_act = Σ w_j θ_j over the conduction keys), k = 1..K, e_j = mean_i exp(−s_i/τ_j)
+/// activation features over the wall segments (s_i the time since the activation of segment i),
+/// and θ̂ the chamber's other RU parameters (Koff, Kbasic, ...) and conduction keys mapped to
+/// [−1, 1] over their training ranges. N is an MLP (tanh hidden layers, linear output).
 
 #include <map>
 #include <string>
@@ -26,7 +45,7 @@
 namespace heartemu::surrogate {
 
 inline constexpr const char* kModelFormat = "heartemu-emulator";
-inline constexpr int kModelFormatVersion = 1;
+inline constexpr int kModelFormatVersion = 2;
 
 /// One dense layer: y = W x + b, W stored row-major (rows = outputs).
 struct DenseLayer {
@@ -44,6 +63,9 @@ struct ModelInput {
   double max = 0.0;
   double reference = 0.0;  ///< value of the base case
   std::string meaning;
+  /// true: fed to a chamber network (θ, activation times); false: a key the training design varied
+  /// that the emulator takes exactly (crossbridge parameters such as a_XB, the circulation).
+  bool learned = true;
 };
 
 struct ActivationTerm {
@@ -56,10 +78,6 @@ struct ChamberNet {
   std::string name;                      ///< LV RV LA RA
   std::vector<std::string> theta;        ///< input keys fed to N (normalized over their training range)
   std::vector<ActivationTerm> activation;  ///< t_act = Σ weight·value [s]
-  std::string tension_key;               ///< T_a ∝ value/reference of this key ("" = none)
-  double tension_reference = 1.0;
-  double tension_scale = 1.0;            ///< [kPa]
-  double lambda_mean = 1.0, lambda_std = 0.1, rate_std = 1.0;  ///< input normalization
   /// Activation spread over `segments` wall segments: t_i = t_act + (Σ w_j θ_j)(i + ½)/N (the FOM's
   /// LV segments); N is the value of segments_key ("" = one segment).
   std::vector<ActivationTerm> spread;
@@ -67,20 +85,13 @@ struct ChamberNet {
   int latent = 4;
   int harmonics = 1;
   std::vector<double> decays;            ///< [s] activation features mean_i exp(−s_i/τ_j)
+  double drive_scale = 1.0;              ///< d_s, the largest c̄/K_d of the training set [-]
+  double permissivity_scale = 1.0;       ///< largest P̄ of the training set [-] (diagnostic)
   double time_scale = 0.05;              ///< τ [s]
-  std::vector<DenseLayer> layers;        ///< hidden (tanh) ..., output (linear, latent rows)
-  std::vector<double> readout_w;         ///< latent
-  /// Feed-through of the inputs known ahead of the step (phase, activation features, θ̂): the
-  /// entries of u after λ and λ̇ (input_size − latent − 2).
-  std::vector<double> readout_v;
-  double readout_b = 0.0;
-  /// Instantaneous length dependence (the FOM's force-length factor f_SO(SL)): T_a is multiplied
-  /// by 1 + α ℓ + β ℓ², ℓ = (λ_f(V) − λ̄)/s_λ at the chamber's current volume. Without it the
-  /// closed loop is unstable: at fixed T_a the one-fibre pressure falls as V grows (Laplace).
-  double length_alpha = 0.0, length_beta = 0.0;
-  int input_size() const {
-    return latent + 2 + 2 * harmonics + static_cast<int>(decays.size()) + static_cast<int>(theta.size());
-  }
+  std::vector<DenseLayer> layers;        ///< hidden (tanh) ..., output (linear, 2·latent rows: o_a, o_k)
+  /// Entries of u after z and d (harmonics, activation features, θ̂): the inputs known ahead.
+  int known_size() const { return 2 * harmonics + static_cast<int>(decays.size()) + static_cast<int>(theta.size()); }
+  int input_size() const { return latent + 1 + known_size(); }
 };
 
 struct EmulatorModel {
@@ -89,7 +100,7 @@ struct EmulatorModel {
   std::string case_label;                ///< e.g. "cases/lumped/rdq20_E.toml"
   std::string base_case;                 ///< the emulated case text
   double dt = 1e-3;                      ///< latent and circulation step [s]
-  std::vector<ModelInput> inputs;        ///< every key the chambers read (theta, activation, tension)
+  std::vector<ModelInput> inputs;        ///< every learned key the chambers read (theta, activation, spread)
   std::vector<ChamberNet> chambers;
   std::map<std::string, std::string> dataset;   ///< identity of the training dataset
   std::map<std::string, std::string> training;  ///< spec, seed, iterations, wall time, ...
@@ -111,7 +122,7 @@ EmulatorModel parse_model(const std::string& text, const std::string& label);
 class LatentRate {
  public:
   virtual ~LatentRate() = default;
-  /// dz = N(u); u has ChamberNet::input_size() entries, dz has `latent`.
+  /// out = N(u); u has ChamberNet::input_size() entries, out has 2·latent (gate targets, rates).
   virtual void evaluate(const double* u, double* dz) const = 0;
 };
 

@@ -58,43 +58,52 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   std::map<std::string, std::shared_ptr<const circulation::ChamberModel>> models;
   std::vector<std::shared_ptr<const EmulatedChamber>> chambers;
   for (std::size_t c = 0; c < nc; ++c) {
-    auto ch = std::make_shared<const EmulatedChamber>(ec.walls[c], model_.chambers[c]);
+    auto ch = std::make_shared<const EmulatedChamber>(model_.chambers[c].name, ec.walls[c]);
     chambers.push_back(ch);
     models[model_.chambers[c].name] = ch;
   }
   circulation::Network network = circulation::build_network(ec.setup.description, p, models);
-  std::vector<double> y = circulation::initial_state(network, p);
   std::vector<int> v_index(nc);
   for (std::size_t c = 0; c < nc; ++c) v_index[c] = network.state_index("V_" + model_.chambers[c].name);
 
-  // Exogenous inputs that repeat every beat (phase harmonics, θ̂): tabulated once per step.
+  // Exogenous inputs that repeat every beat (phase harmonics, activation features, calcium, θ̂):
+  // tabulated once per step; u[latent] (ℓ) is filled at run time.
   std::vector<std::vector<double>> u(nc);
   std::vector<std::vector<double>> table(nc);
-  std::vector<std::vector<double>> z(nc), dz(nc);
-  std::vector<double> lambda_prev(nc);
+  std::vector<std::vector<double>> z(nc), dz(nc), calcium(nc);
   for (std::size_t c = 0; c < nc; ++c) {
     const ChamberNet& net = model_.chambers[c];
     const int n_in = net.input_size();
     u[c].assign(n_in, 0.0);
     table[c].assign(static_cast<std::size_t>(steps) * n_in, 0.0);
-    for (int n = 0; n < steps; ++n) chamber_inputs(net, ec.queries[c], n * dt, p.T_HB, 0.0, 0.0, &table[c][n * n_in]);
+    calcium[c].resize(steps);
+    for (int n = 0; n < steps; ++n) {
+      chamber_inputs(net, ec.queries[c], n * dt, p.T_HB, 1.0, &table[c][n * n_in]);
+      calcium[c][n] = mean_calcium(ec.queries[c], n * dt);
+    }
     z[c].assign(net.latent, 0.0);
-    dz[c].assign(net.latent, 0.0);
-    lambda_prev[c] = lumped::fibre_stretch(y[v_index[c]], ec.walls[c].geometry);
-    chambers[c]->set_amplitude(ec.queries[c].tension_factor * net.tension_scale *
-                             tension_readout(net, z[c].data(), &table[c][net.latent + 2]));
+    dz[c].assign(2 * net.latent, 0.0);
+    chambers[c]->set_permissivity(options.prescribed_permissivity
+                                      ? options.prescribed_permissivity(c, 0.0, lumped::fibre_stretch(p.initial.at("V_" + net.name), ec.walls[c].geometry))
+                                                                  : permissivity_readout(z[c].data()));
   }
+  std::vector<double> y = circulation::initial_state(network, p);  // μ at the isometric state of P(z = 0)
   if (!options.initial_state.empty()) {
+    if (options.initial_state.size() != y.size() + [&] {
+          std::size_t m = 0;
+          for (const auto& zc : z) m += zc.size();
+          return m;
+        }()) {
+      throw InputError("emulator: the warm-start state has the wrong size for this model and circulation");
+    }
     std::size_t k = 0;
-    for (double& v : y) v = options.initial_state.at(k++);
+    for (double& v : y) v = options.initial_state[k++];
     for (auto& zc : z) {
-      for (double& v : zc) v = options.initial_state.at(k++);
+      for (double& v : zc) v = options.initial_state[k++];
     }
     for (std::size_t c = 0; c < nc; ++c) {
       const ChamberNet& net = model_.chambers[c];
-      lambda_prev[c] = lumped::fibre_stretch(y[v_index[c]], ec.walls[c].geometry);
-      chambers[c]->set_amplitude(ec.queries[c].tension_factor * net.tension_scale *
-                               tension_readout(net, z[c].data(), &table[c][net.latent + 2]));
+      chambers[c]->set_permissivity(permissivity_readout(z[c].data()));
     }
   }
   auto full_state = [&]() {
@@ -102,7 +111,10 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     for (const auto& zc : z) s.insert(s.end(), zc.begin(), zc.end());
     return s;
   };
-  circulation::FixedStepper stepper(network, circulation::Integrator::implicit_euler);
+  circulation::FixedStepper stepper(network, circulation::Integrator::bdf2);
+  // 1e-8 relative: two orders below the BDF2 truncation error at 1 ms (the oracle's 0.15 %), and
+  // about one Newton iteration per step fewer than the default 1e-10.
+  stepper.set_newton_tolerance(1e-8);
   const int max_beats = options.max_beats > 0 ? options.max_beats : p.max_beats;
   const auto beats_start = std::chrono::steady_clock::now();
   std::vector<double> start = full_state();
@@ -116,15 +128,14 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
       const double lambda = lumped::fibre_stretch(y[v_index[c]], ec.walls[c].geometry);
       std::copy(&table[c][n * n_in], &table[c][n * n_in] + n_in, u[c].begin());
       std::copy(z[c].begin(), z[c].end(), u[c].begin());
-      u[c][net.latent] = (lambda - net.lambda_mean) / net.lambda_std;
-      u[c][net.latent + 1] = (lambda - lambda_prev[c]) / dt / net.rate_std;
-      lambda_prev[c] = lambda;
-      rates_[c]->evaluate(u[c].data(), dz[c].data());
-      const double h = dt / net.time_scale;
-      for (int i = 0; i < net.latent; ++i) z[c][i] += h * dz[c][i];
-      const int next = (n + 1) % steps;
-      chambers[c]->set_amplitude(ec.queries[c].tension_factor * net.tension_scale *
-                               tension_readout(net, z[c].data(), &table[c][next * n_in + net.latent + 2]));
+      u[c][net.latent] = calcium_drive(net, ec.queries[c], calcium[c][n], lambda);
+      if (!options.prescribed_permissivity) {  // the oracle leaves z = 0
+        rates_[c]->evaluate(u[c].data(), dz[c].data());
+        gated_update(net, dz[c].data(), dt, z[c].data());
+      }
+      chambers[c]->set_permissivity(options.prescribed_permissivity
+                                        ? options.prescribed_permissivity(c, t + dt, lambda)
+                                        : permissivity_readout(z[c].data()));
     }
     stepper.step(t, dt, y);
   };
@@ -164,6 +175,8 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     // One more beat, recorded at every step (t = 0 .. T_HB).
     circulation::Network::Evaluation e;
     const auto& d = network.description();
+    const std::vector<std::string> output_names = network.model_output_names();
+    std::vector<double> outputs(output_names.size());
     std::vector<std::vector<double>> rows;
     auto record = [&](double t_rel) {
       network.evaluate(beat * steps * dt + t_rel, y.data(), e);
@@ -173,7 +186,8 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
       }
       row.insert(row.end(), e.node_pressure.begin(), e.node_pressure.end());
       row.insert(row.end(), e.branch_flow.begin(), e.branch_flow.end());
-      for (std::size_t c = 0; c < nc; ++c) row.push_back(chambers[c]->tension(y[v_index[c]]));
+      network.model_outputs(beat * steps * dt + t_rel, y.data(), outputs.data());
+      row.insert(row.end(), outputs.begin(), outputs.end());
       rows.push_back(std::move(row));
     };
     record(0.0);
@@ -189,7 +203,7 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     }
     for (const auto& nd : d.nodes) names.push_back("p_" + nd.name);
     for (const auto& b : d.branches) names.push_back("Q_" + b.name);
-    for (const auto& c : model_.chambers) names.push_back("Ta_" + c.name);
+    names.insert(names.end(), output_names.begin(), output_names.end());
     for (std::size_t j = 0; j < names.size(); ++j) {
       std::vector<double> col(rows.size());
       for (std::size_t k = 0; k < rows.size(); ++k) col[k] = rows[k][j];
@@ -199,6 +213,9 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   }
   r.beats = beat;
   r.final_state = full_state();
+  r.steps = static_cast<long>(beat) * steps;
+  r.rhs_evaluations = stepper.rhs_evaluations();
+  r.newton_iterations = stepper.newton_iterations();
   const auto end = std::chrono::steady_clock::now();
   r.wall_seconds = std::chrono::duration<double>(end - wall_start).count();
   r.seconds_per_beat = std::chrono::duration<double>(end - beats_start).count() / std::max(1, r.beats);

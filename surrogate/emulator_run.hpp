@@ -5,9 +5,10 @@
 /// blocks as the FOM (fom/circulation), the four chambers replaced by EmulatedChamber, and a
 /// staggered fixed-step scheme on the model's step dt:
 ///   1. every chamber's latent state advances explicitly, z_{n+1} = z_n + (dt/τ) N(z_n, u_n), with
-///      u_n from V_n and V_{n-1} (exactly the update the network was trained with);
-///   2. the circulation advances by one implicit Euler step (circulation::FixedStepper) with the
-///      chamber pressures p(V) = wall_pressure(V, T_a(z_{n+1})).
+///      u_n from V_n (exactly the update the network was trained with), giving P̄_{n+1};
+///   2. the circulation and the chambers' crossbridge moments (μ0, μ1) advance together by one
+///      implicit Euler step (circulation::FixedStepper), the chamber pressures being
+///      wall_pressure(V, a_XB μ1 f_SO) and the moments driven by P̄_{n+1} and v = −dλ_f/dt.
 /// Beats run until the relative change of the state (circulation and latent) between beat starts
 /// is below circulation.cycle_tolerance (as the FOM), then one more beat is recorded.
 
@@ -45,6 +46,7 @@ struct QueryResult {
   std::map<std::string, double> inputs;        ///< the model inputs' values of this query
   std::vector<std::string> warnings;           ///< e.g. an input outside its training range
   std::vector<double> final_state;             ///< circulation states, then every chamber's z
+  long steps = 0, rhs_evaluations = 0, newton_iterations = 0;  ///< of the circulation's implicit solves
 };
 
 struct QueryOptions {
@@ -53,6 +55,10 @@ struct QueryOptions {
   /// Warm start: a QueryResult::final_state of the same model and circulation (the blood volume it
   /// holds is kept); empty = the case's initial state and z = 0.
   std::vector<double> initial_state;
+  /// Verification only (the "oracle"): P̄ of chamber c (model.chambers order) at time t [s], given
+  /// the fibre stretch λ of the step's start, from this function instead of the network (called once
+  /// per chamber and step, in time order; e.g. the FOM's own RU integrated alongside). Empty = the network.
+  std::function<double(std::size_t c, double t, double lambda)> prescribed_permissivity;
 };
 
 /// A loaded emulator, ready to answer queries (thread-compatible: one query at a time per object).

@@ -46,6 +46,19 @@ EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::st
                             format_number(in.min) + ", " + format_number(in.max) + "]: the emulator extrapolates");
     }
   }
+  {
+    // Before the calcium transients are paced (a new T_HB would pace the ionic models for seconds).
+    const double T = ec.setup.circulation.T_HB;
+    const long steps = std::lround(T / model.dt);
+    if (std::abs(steps * model.dt - T) > 1e-9 * T) {
+      throw InputError("circulation.T_HB = " + format_number(T) + " s is not a multiple of the emulator step " +
+                       format_number(model.dt) + " s");
+    }
+  }
+  if (ec.setup.lumped.LV_segment_coupling == "series") {
+    throw InputError("emulator " + model.name + ": lumped.LV_segment_coupling = \"series\" is not emulated (the segments "
+                     "would not share one stretch); use \"shared\"");
+  }
   for (const auto& net : model.chambers) {
     const auto it = ec.setup.lumped.chambers.find(net.name);
     if (it == ec.setup.lumped.chambers.end()) throw InputError("emulator " + model.name + ": case has no chamber " + net.name);
@@ -55,6 +68,8 @@ EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::st
     w.passive.C_c = ec.setup.lumped.compression_C;
     w.passive.k_c = ec.setup.lumped.compression_k;
     w.passive.lambda_c = ec.setup.lumped.compression_lambda;
+    w.rdq20 = ec.setup.lumped.chamber_rdq20(net.name);
+    w.lengthening_detachment = !(net.name == "LV" && ec.setup.lumped.LV_lengthening_detachment == "none");
     ec.walls.push_back(w);
     ChamberQuery q;
     for (const auto& key : net.theta) {
@@ -63,13 +78,11 @@ EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::st
       q.theta_normalized.push_back(normalize_input(values.real(key), in->min, in->max));
     }
     for (const auto& a : net.activation) q.activation_time += a.weight * values.real(a.key);
-    double spread = 0.0;
-    for (const auto& a : net.spread) spread += a.weight * values.real(a.key);
-    const long long segments = net.segments_key.empty() ? 1 : static_cast<long long>(std::llround(values.real(net.segments_key)));
-    for (long long i = 0; i < std::max(1LL, segments); ++i) {
-      q.segment_times.push_back(q.activation_time + spread * (i + 0.5) / static_cast<double>(std::max(1LL, segments)));
-    }
-    if (!net.tension_key.empty()) q.tension_factor = values.real(net.tension_key) / net.tension_reference;
+    // The segments' activation times exactly as the FOM computes them (the spread and segment keys
+    // of the net are inputs of the model, so they also enter θ̂ / the training ranges).
+    q.segment_times = ec.setup.lumped.activation_times(net.name);
+    q.calcium = lumped::steady_state_calcium(ec.setup.lumped.calcium_pacing(net.name, ec.setup.circulation.T_HB));
+    q.rdq20 = w.rdq20;
     ec.queries.push_back(q);
   }
   return ec;

@@ -1,15 +1,20 @@
 #include "surrogate/latent_chamber.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace heartemu::surrogate {
 
-void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda,
-                    double lambda_rate, double* u) {
+double mean_calcium(const ChamberQuery& q, double t) {
+  double c = 0.0;
+  for (double ti : q.segment_times) c += (*q.calcium)(t - ti);
+  return c / static_cast<double>(q.segment_times.size());
+}
+
+void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u) {
   constexpr double two_pi = 6.283185307179586476925;
   double* x = u + net.latent;
-  *x++ = (lambda - net.lambda_mean) / net.lambda_std;
-  *x++ = lambda_rate / net.rate_std;
+  *x++ = calcium_drive(net, q, mean_calcium(q, t), lambda);
   const double phase = circulation::periodic_time(t - q.activation_time, T_HB) / T_HB;
   for (int k = 1; k <= net.harmonics; ++k) {
     *x++ = std::sin(two_pi * k * phase);
@@ -24,11 +29,14 @@ void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, doub
   for (double th : q.theta_normalized) *x++ = th;
 }
 
-double tension_readout(const ChamberNet& net, const double* z, const double* x) {
-  double s = net.readout_b;
-  for (int i = 0; i < net.latent; ++i) s += net.readout_w[i] * z[i];
-  for (std::size_t j = 0; j < net.readout_v.size(); ++j) s += net.readout_v[j] * x[j];
-  return s;
+void gated_update(const ChamberNet& net, const double* out, double dt, double* z) {
+  const int m = net.latent;
+  for (int i = 0; i < m; ++i) {
+    const double a = 1.0 / (1.0 + std::exp(-out[i]));
+    const double o = out[m + i];
+    const double k = (o > 30.0 ? o : std::log1p(std::exp(o))) / net.time_scale;  // softplus
+    z[i] += -std::expm1(-k * dt) * (a - z[i]);
+  }
 }
 
 EigenLatentRate::EigenLatentRate(const ChamberNet& net) {
@@ -50,6 +58,32 @@ void EigenLatentRate::evaluate(const double* u, double* dz) const {
     h_[l] += b_[l];
   }
   Eigen::Map<Eigen::VectorXd>(dz, h_[n - 1].size()) = h_[n - 1];
+}
+
+CrossbridgeMoments isometric_moments(double P, const cell::Rdq20Parameters& p) {
+  return {P * p.mu0_fP / p.r0, P * p.mu1_fP / p.r0};
+}
+
+void EmulatedChamber::initial_state(double* x) const {
+  const CrossbridgeMoments m = isometric_moments(permissivity_, wall_.rdq20);
+  x[0] = m.mu0;
+  x[1] = m.mu1;
+}
+
+void EmulatedChamber::rhs(double, double V, double dVdt, const double* x, double* dxdt) const {
+  const double lambda = lumped::fibre_stretch(V, wall_.geometry);
+  const double v = -lumped::fibre_stretch_rate(V, lambda, dVdt, wall_.geometry);  // shortening > 0
+  const double r = detachment_rate(v, wall_);
+  const double P = permissivity_;
+  dxdt[0] = P * wall_.rdq20.mu0_fP - r * x[0];
+  dxdt[1] = P * wall_.rdq20.mu1_fP - r * x[1] - v * x[0];
+}
+
+void EmulatedChamber::outputs(double, double V, const double* x, double* values) const {
+  const double lambda = lumped::fibre_stretch(V, wall_.geometry);
+  values[0] = active_tension(x[1], lambda, wall_);
+  values[1] = lambda;
+  values[2] = permissivity_;
 }
 
 }  // namespace heartemu::surrogate

@@ -1,40 +1,56 @@
 #pragma once
 /// @file latent_chamber.hpp
-/// Pointwise pieces of an emulated chamber (emulator_model.hpp): the network input u_n, one latent
-/// step, the tension readout, the one-fibre pressure; the Eigen evaluation of N; and the chamber as a
-/// circulation::ChamberModel whose pressure uses the tension of the current step (set by the
-/// stepper of emulator_run.hpp between circulation steps).
+/// Pointwise pieces of an emulated chamber (emulator_model.hpp): the network input u_n, the
+/// permissivity readout, the one-fibre pressure; the Eigen evaluation of N; and the chamber as a
+/// circulation::ChamberModel whose two internal states are the total crossbridge moments μ0, μ1 of
+/// RDQ20-MF, driven by the learned permissivity of the current step (set by the stepper of
+/// emulator_run.hpp between circulation steps) and by the live stretch rate of the cavity.
 
 #include <memory>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "fom/cell/rdq20_model.hpp"
 #include "fom/circulation/network.hpp"
+#include "fom/lumped/calcium_transients.hpp"
 #include "fom/lumped/one_fibre.hpp"
 #include "surrogate/emulator_model.hpp"
 
 namespace heartemu::surrogate {
 
-/// The known wall of a chamber: geometry and passive law of the emulated FOM case.
+/// The exact part of a chamber, from the emulated case: wall geometry and passive law, and the
+/// crossbridge parameters of its RDQ20-MF set (a_XB already scaled, SL0 the lumped SL0).
 struct ChamberWall {
   lumped::SphereGeometry geometry;
   lumped::PassiveLaw passive;
+  cell::Rdq20Parameters rdq20;
+  bool lengthening_detachment = true;  ///< r = r0 + α|v| (false: α max(v, 0), lumped.LV_lengthening_detachment)
 };
 
-/// Per-query constants of a chamber: θ̂ (normalized), t_act [s], the tension factor θ_T/θ_T,ref.
+/// Per-query inputs of a chamber's network: θ̂ (normalized), activation times, the calcium transient
+/// and the RU's calcium sensitivity K_d(SL).
 struct ChamberQuery {
   std::vector<double> theta_normalized;
   double activation_time = 0.0;          ///< t_act [s] (phase reference)
   std::vector<double> segment_times;     ///< t_i [s], at least one
-  double tension_factor = 1.0;
+  std::shared_ptr<const lumped::PeriodicCalcium> calcium;
+  cell::Rdq20Parameters rdq20;           ///< Kd0, alphaKd, SL0 of the chamber's set
 };
 
-/// Fills u (input_size entries) except the first `latent` entries (z).
-void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda,
-                    double lambda_rate, double* u);
-/// w·z + v·x + b, x = u + latent + 2 (the inputs known ahead of the step).
-double tension_readout(const ChamberNet& net, const double* z, const double* x);
+/// c̄(t) = mean_i [Ca2+]_i(t − t_i) over the segments [µM].
+double mean_calcium(const ChamberQuery& q, double t);
+/// min(d/d_s, 1.5), d = c̄ / K_d(SL0 λ): the normalized calcium drive of the RU, bounded half again
+/// above the training set's largest value (no extrapolation beyond).
+inline double calcium_drive(const ChamberNet& net, const ChamberQuery& q, double c_mean, double lambda) {
+  return std::min(c_mean / cell::rdq20_calcium_dissociation(q.rdq20.SL0 * lambda, q.rdq20) / net.drive_scale, 1.5);
+}
+/// Fills u[latent ..] (d, then the known inputs x) at time t and fibre stretch λ.
+void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u);
+/// The gated update of z (latent entries) over dt from the network output out (2·latent entries).
+void gated_update(const ChamberNet& net, const double* out, double dt, double* z);
+/// P̄ = z_0.
+inline double permissivity_readout(const double* z) { return z[0]; }
 /// Cavity pressure [mmHg] at volume V [mL] with active tension T_a [kPa].
 inline double wall_pressure(const ChamberWall& w, double V, double T_a) {
   const double lambda = lumped::fibre_stretch(V, w.geometry);
@@ -58,29 +74,46 @@ class EigenLatentRate final : public LatentRate {
   mutable std::vector<Eigen::VectorXd> h_;
 };
 
-/// A chamber of the closed loop whose pressure is wall_pressure(V, T_a) with the tension T_a of the
-/// current step (no internal states of its own: the latent state is advanced by the stepper).
+/// The crossbridge moments of a chamber (emulator_model.hpp), pointwise.
+struct CrossbridgeMoments {
+  double mu0 = 0.0, mu1 = 0.0;
+};
+/// Isometric steady state at permissivity P: μ0 = P μ0_fP/r0, μ1 = P μ1_fP/r0.
+CrossbridgeMoments isometric_moments(double P, const cell::Rdq20Parameters& p);
+/// Detachment rate r [1/s] at shortening velocity v [1/s].
+inline double detachment_rate(double v, const ChamberWall& w) {
+  const double speed = w.lengthening_detachment ? std::abs(v) : std::max(v, 0.0);
+  return w.rdq20.r0 + w.rdq20.alpha * speed;
+}
+/// T_a = a_XB μ1 f_SO(SL0 λ) [kPa].
+inline double active_tension(double mu1, double lambda, const ChamberWall& w) {
+  return w.rdq20.a_XB * mu1 * cell::rdq20_single_overlap(w.rdq20.SL0 * lambda, w.rdq20);
+}
+
+/// A chamber of the closed loop: p = wall_pressure(V, a_XB μ1 f_SO), states (μ0, μ1) with the
+/// permissivity of the current step and v = −dλ_f/dt from the network's dV/dt (implicit in the
+/// circulation's step, as in the FOM).
 class EmulatedChamber final : public circulation::ChamberModel {
  public:
-  EmulatedChamber(ChamberWall wall, const ChamberNet& net)
-      : wall_(wall), mean_(net.lambda_mean), inv_std_(1.0 / net.lambda_std), alpha_(net.length_alpha), beta_(net.length_beta) {}
-  std::vector<std::string> state_names() const override { return {}; }
-  void initial_state(double*) const override {}
-  double pressure(double, double V, const double*) const override { return wall_pressure(wall_, V, tension(V)); }
-  void rhs(double, double, double, const double*, double*) const override {}
-  /// The tension amplitude of the current step, T_scale (θ_T/θ_T,ref)(w·z + v·x + b) [kPa].
-  void set_amplitude(double A) const { amplitude_ = A; }
-  /// T_a [kPa] at volume V: the amplitude times the length factor.
-  double tension(double V) const {
-    const double l = (lumped::fibre_stretch(V, wall_.geometry) - mean_) * inv_std_;
-    return amplitude_ * (1.0 + alpha_ * l + beta_ * l * l);
+  EmulatedChamber(std::string name, ChamberWall wall) : name_(std::move(name)), wall_(wall) {}
+  std::vector<std::string> state_names() const override { return {"mu0", "mu1"}; }
+  void initial_state(double* x) const override;
+  double pressure(double, double V, const double* x) const override {
+    return wall_pressure(wall_, V, active_tension(x[1], lumped::fibre_stretch(V, wall_.geometry), wall_));
   }
+  void rhs(double t, double V, double dVdt, const double* x, double* dxdt) const override;
+  /// Ta_<X> [kPa], lambda_<X> [-], P_<X> [-] (as the FOM's chamber).
+  std::vector<std::string> output_names() const override { return {"Ta_" + name_, "lambda_" + name_, "P_" + name_}; }
+  void outputs(double t, double V, const double* x, double* values) const override;
+  /// The permissivity P̄ of the current step [-].
+  void set_permissivity(double P) const { permissivity_ = P; }
+  double permissivity() const { return permissivity_; }
   const ChamberWall& wall() const { return wall_; }
 
  private:
+  std::string name_;
   ChamberWall wall_;
-  double mean_, inv_std_, alpha_, beta_;
-  mutable double amplitude_ = 0.0;
+  mutable double permissivity_ = 0.0;
 };
 
 }  // namespace heartemu::surrogate

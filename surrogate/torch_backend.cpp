@@ -10,7 +10,7 @@ namespace {
 
 class TorchLatentRate final : public LatentRate {
  public:
-  explicit TorchLatentRate(const ChamberNet& net) : in_(net.input_size()), out_(net.latent) {
+  explicit TorchLatentRate(const ChamberNet& net) : in_(net.input_size()), out_(2 * net.latent) {
     const auto opts = torch::TensorOptions().dtype(torch::kFloat64);
     for (const auto& L : net.layers) {
       W_.push_back(torch::from_blob(const_cast<double*>(L.W.data()), {L.rows, L.cols}, opts).clone());

@@ -81,7 +81,7 @@ void bind_circulation_parameters(ParameterBinder& b, const NetworkDescription& n
                           .one_of({"smooth", "ideal"})
                           .from("smooth: arctan blend of the reference code; ideal: R_min/R_max switch"));
   b.bind(p.integrator, text(c + "integrator", "cvode", "time integrator")
-                           .one_of({"cvode", "explicit_euler", "implicit_euler"}));
+                           .one_of({"cvode", "explicit_euler", "implicit_euler", "bdf2"}));
   b.bind(p.dt, real(c + "dt", 1e-4, "s", "step of the fixed-step integrators").positive().at_most(0.01));
   b.bind(p.output_dt, real(c + "output_dt", 5e-4, "s", "sampling interval of the recorded series")
                           .positive().at_most(0.05));

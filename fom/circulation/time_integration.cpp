@@ -14,6 +14,7 @@ Integrator parse_integrator(const std::string& name) {
   if (name == "cvode") return Integrator::cvode;
   if (name == "explicit_euler") return Integrator::explicit_euler;
   if (name == "implicit_euler") return Integrator::implicit_euler;
+  if (name == "bdf2") return Integrator::bdf2;
   throw InputError("unknown integrator \"" + name + "\"");
 }
 
@@ -22,6 +23,7 @@ std::string integrator_name(Integrator integrator) {
     case Integrator::cvode: return "cvode";
     case Integrator::explicit_euler: return "explicit_euler";
     case Integrator::implicit_euler: return "implicit_euler";
+    case Integrator::bdf2: return "bdf2";
   }
   return "?";
 }
@@ -84,6 +86,23 @@ void FixedStepper::step(double t, double dt, std::vector<double>& y) {
     for (std::size_t i = 0; i < y.size(); ++i) y[i] += dt * f_[i];
     return;
   }
+  if (scheme_ == Integrator::bdf2) {
+    before_ = y;
+    if (has_previous_ && previous_dt_ == dt) {
+      history_.resize(y.size());
+      for (std::size_t i = 0; i < y.size(); ++i) history_[i] = (4.0 * y[i] - previous_[i]) / 3.0;
+      // Predictor: the linear extrapolation 2 y − y− (Newton then needs about half the iterations).
+      guess_.resize(y.size());
+      for (std::size_t i = 0; i < y.size(); ++i) guess_[i] = 2.0 * y[i] - previous_[i];
+      if (!implicit_solve(t, dt, 2.0 / 3.0, history_, y, &guess_)) step_recursive(t, dt, y, 0);
+    } else {
+      step_recursive(t, dt, y, 0);
+    }
+    previous_.swap(before_);
+    previous_dt_ = dt;
+    has_previous_ = true;
+    return;
+  }
   step_recursive(t, dt, y, 0);
 }
 
@@ -102,8 +121,8 @@ void FixedStepper::step_recursive(double t, double dt, std::vector<double>& y, i
 }
 
 void FixedStepper::refresh_iteration_matrix(double t_new, double dt, const std::vector<double>& z) {
-  // M = I - dt df/dz with a finite-difference Jacobian, factorized; kept for later steps with the
-  // same dt (modified Newton) until an iteration fails to converge.
+  // M = I - dt df/dz (dt = γ dt for bdf2) with a finite-difference Jacobian, factorized; kept for
+  // later steps with the same γ dt (modified Newton) until an iteration fails to converge.
   const std::size_t n = z.size();
   network_.rhs(t_new, z.data(), f_.data());
   y_perturbed_ = z;
@@ -122,9 +141,11 @@ void FixedStepper::refresh_iteration_matrix(double t_new, double dt, const std::
   matrix_valid_ = true;
 }
 
-bool FixedStepper::backward_euler(double t, double dt, std::vector<double>& y) {
+bool FixedStepper::implicit_solve(double t, double dt_full, double gamma, const std::vector<double>& history,
+                                  std::vector<double>& y, const std::vector<double>* guess) {
   const std::size_t n = y.size();
-  const double t_new = t + dt;
+  const double t_new = t + dt_full;
+  const double dt = gamma * dt_full;
   residual_.resize(n);
   // Attempt 0: modified Newton with the iteration matrix of earlier steps (cheap: one f per
   // iteration). Attempt 1: full Newton, the matrix refreshed at every iterate (for the sharp valve
@@ -132,14 +153,14 @@ bool FixedStepper::backward_euler(double t, double dt, std::vector<double>& y) {
   for (int attempt = 0; attempt < 2; ++attempt) {
     const bool full_newton = attempt == 1;
     const int max_iterations = full_newton ? 12 : 6;
-    z_ = y;
+    z_ = guess && attempt == 0 ? *guess : y;
     for (int iteration = 0; iteration < max_iterations; ++iteration) {
       if (full_newton || !matrix_valid_ || matrix_dt_ != dt) refresh_iteration_matrix(t_new, dt, z_);
       ++newton_iterations_;
       // G(z) = z - y - dt f(t+dt, z);  M delta = -G(z).
       network_.rhs(t_new, z_.data(), f_.data());
       ++rhs_evaluations_;
-      for (std::size_t i = 0; i < n; ++i) residual_[i] = -(z_[i] - y[i] - dt * f_[i]);
+      for (std::size_t i = 0; i < n; ++i) residual_[i] = -(z_[i] - history[i] - dt * f_[i]);
       lu_solve(jacobian_, pivots_, residual_, n);
       double update = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
@@ -147,7 +168,7 @@ bool FixedStepper::backward_euler(double t, double dt, std::vector<double>& y) {
         update = std::max(update, std::fabs(residual_[i]) / std::max(std::fabs(z_[i]), 1.0));
       }
       if (!std::isfinite(update)) break;
-      if (update < 1e-10) {
+      if (update < newton_tolerance_) {
         y = z_;
         return true;
       }

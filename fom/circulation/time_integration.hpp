@@ -24,7 +24,7 @@
 
 namespace heartemu::circulation {
 
-enum class Integrator { cvode, explicit_euler, implicit_euler };
+enum class Integrator { cvode, explicit_euler, implicit_euler, bdf2 };
 Integrator parse_integrator(const std::string& name);
 std::string integrator_name(Integrator integrator);
 
@@ -38,20 +38,33 @@ struct IntegrationSettings {
   double cycle_tolerance = 1e-4;
 };
 
-/// One fixed step of a first-order scheme.
+/// One step of a fixed-step scheme. bdf2: y+ − (4/3) y + (1/3) y− = (2/3) dt f(t + dt, y+), solved as
+/// implicit_euler (modified Newton), with y− the state before the previous step; its first step,
+/// a step after reset() or after a change of dt, and a step that needs substeps are implicit Euler.
 class FixedStepper {
  public:
   FixedStepper(const Network& network, Integrator scheme);
   /// Advances y from t to t + dt in place. Throws SolverError when even the smallest substep of
   /// the implicit scheme does not converge.
   void step(double t, double dt, std::vector<double>& y);
+  /// Forgets the step history (bdf2 restarts with implicit Euler), e.g. after y was changed.
+  void reset() { has_previous_ = false; }
+  /// Newton stops when max_i |δ_i|/max(|z_i|, 1) is below this (default 1e-10).
+  void set_newton_tolerance(double tolerance) { newton_tolerance_ = tolerance; }
   long rhs_evaluations() const { return rhs_evaluations_; }
   long newton_iterations() const { return newton_iterations_; }
   long substeps() const { return substeps_; }
 
  private:
-  bool backward_euler(double t, double dt, std::vector<double>& y);
-  void refresh_iteration_matrix(double t_new, double dt, const std::vector<double>& z);
+  /// Solves z − history − γ dt f(t + dt, z) = 0 from the guess y; y = z on success.
+  bool implicit_solve(double t, double dt, double gamma, const std::vector<double>& history, std::vector<double>& y,
+                      const std::vector<double>* guess = nullptr);
+  bool backward_euler(double t, double dt, std::vector<double>& y) { return implicit_solve(t, dt, 1.0, y, y); }
+  void refresh_iteration_matrix(double t_new, double gamma_dt, const std::vector<double>& z);
+  bool has_previous_ = false;
+  double newton_tolerance_ = 1e-10;
+  double previous_dt_ = 0.0;
+  std::vector<double> previous_, history_, before_, guess_;
   bool matrix_valid_ = false;
   double matrix_dt_ = 0.0;
   void step_recursive(double t, double dt, std::vector<double>& y, int depth);

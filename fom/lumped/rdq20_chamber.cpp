@@ -155,6 +155,7 @@ std::vector<std::string> Rdq20Chamber::output_names() const {
   if (config_.series && segments() > 1) {
     for (std::size_t i = 0; i < segments(); ++i) names.push_back("lambda_" + X + "_s" + std::to_string(i));
   }
+  names.push_back("P_" + X);  // mean raw permissivity of the segments (what the emulator learns)
   return names;
 }
 
@@ -165,6 +166,18 @@ void Rdq20Chamber::outputs(double t, double V, const double* x, double* values) 
   for (std::size_t i = 0; i < segments(); ++i) ca += segment_calcium(i, t);
   values[3] = ca / static_cast<double>(segments());
   values[1] = lambda;
+  {
+    // Last output: the mean raw permissivity P of the segments (no f_SO), the regulatory-unit
+    // output that drives the crossbridge moments (surrogate/latent_chamber.hpp learns it).
+    double P = 0.0;
+    for (std::size_t i = 0; i < segments(); ++i) {
+      cell::Rdq20State xi;
+      std::copy(x + i * cell::kRdq20NumStates, x + (i + 1) * cell::kRdq20NumStates, xi.begin());
+      P += cell::rdq20_raw_permissivity(xi);
+    }
+    const std::size_t last = 4 + (segments() > 1 ? segments() : 0) + (config_.series && segments() > 1 ? segments() : 0);
+    values[last] = P / static_cast<double>(segments());
+  }
   if (config_.series && segments() > 1) {
     const std::size_t n = segments();
     std::vector<double> l(n);

@@ -54,7 +54,8 @@ class Rdq20Chamber final : public circulation::ChamberModel {
   double pressure(double t, double V, const double* x) const override;
   void rhs(double t, double V, double dVdt, const double* x, double* dxdt) const override;
   /// Ta_<X> (mean active tension [kPa]), lambda_<X> [-], sigma_<X> (fibre stress [kPa]),
-  /// Ca_<X> (mean [Ca2+]_i of the segments [µM]), and Ta_<X>_s<i> per segment when N > 1.
+  /// Ca_<X> (mean [Ca2+]_i of the segments [µM]), Ta_<X>_s<i> per segment when N > 1 (and lambda_<X>_s<i>
+  /// in series), and last P_<X>, the mean raw permissivity of the segments [-].
   std::vector<std::string> output_names() const override;
   void outputs(double t, double V, const double* x, double* values) const override;
 

@@ -3,8 +3,8 @@
 heartemu_add_gtest(surrogate_test_sobol SOURCES test_sobol_indices.cpp LINKS heartemu_surrogate LABELS unit)
 heartemu_add_gtest(surrogate_test_model SOURCES test_emulator_model.cpp test_compare.cpp test_calibrate.cpp
   LINKS heartemu_surrogate heartemu_io LABELS unit)
-heartemu_add_gtest(surrogate_verify_oracle SOURCES verify_tension_oracle.cpp LINKS heartemu_surrogate LABELS verification)
+heartemu_add_gtest(surrogate_verify_oracle SOURCES verify_permissivity_oracle.cpp LINKS heartemu_surrogate LABELS verification)
 heartemu_add_gtest(surrogate_test_train SOURCES test_train.cpp LINKS heartemu_train heartemu_surrogate LABELS unit)
 # The shipped model against the FOM (held-out accuracy, live 0D, calibration recovery): fails with the
-# v1 model (closed loop unstable, docs/emulators.md §7), hence `slow`.
+# shipped model (LV volumes off in closed loop, docs/emulators.md §7), hence `slow`.
 heartemu_add_gtest(surrogate_verify_lumped SOURCES verify_lumped_emulator.cpp LINKS heartemu_surrogate LABELS slow)

@@ -26,7 +26,6 @@ inline EmulatorModel synthetic_model(unsigned seed = 5) {
   m.base_case = read_file(std::string(HEARTEMU_SOURCE_DIR) + "/cases/lumped/rdq20_E.toml");
   m.dt = 1e-3;
   m.inputs = {{"lumped.rdq20.Koff", "1/s", 3.2, 5.0, 4.0, "Ca unbinding"},
-              {"lumped.rdq20.a_XB", "kPa", 1.35e6, 1.75e6, 1.55e6, "tension"},
               {"lumped.AV_delay", "s", 0.14, 0.18, 0.16, "PR"}};
   for (const char* X : {"LV", "RV", "LA", "RA"}) {
     ChamberNet c;
@@ -35,15 +34,14 @@ inline EmulatorModel synthetic_model(unsigned seed = 5) {
     if (ventricle) {
       c.theta = {"lumped.rdq20.Koff"};
       c.activation = {{"lumped.AV_delay", 1.0}};
-      c.tension_key = "lumped.rdq20.a_XB";
-      c.tension_reference = 1.55e6;
     }
-    c.tension_scale = ventricle ? 60.0 : 10.0;
+    c.permissivity_scale = 0.3;
+    c.drive_scale = 3.0;
     c.latent = 3;
     c.harmonics = 2;
     c.decays = {0.02, 0.1};
     int cols = c.input_size();
-    for (int rows : {8, c.latent}) {
+    for (int rows : {8, 2 * c.latent}) {
       DenseLayer L;
       L.rows = rows;
       L.cols = cols;
@@ -52,9 +50,6 @@ inline EmulatorModel synthetic_model(unsigned seed = 5) {
       c.layers.push_back(L);
       cols = rows;
     }
-    c.readout_w = {0.5, 0.2, -0.1};
-    c.readout_v.assign(c.input_size() - c.latent - 2, 0.05);
-    c.readout_b = 0.05;
     m.chambers.push_back(c);
   }
   m.dataset = {{"design_name", "none"}};

@@ -62,11 +62,11 @@ TEST(EmulatorModel, TorchAndEigenAgreeTo1e6) {
     const auto eigen = make_latent_rate(c, Backend::eigen);
     const auto torch = make_latent_rate(c, Backend::torch);
     for (int k = 0; k < 50; ++k) {
-      std::vector<double> u(c.input_size()), a(c.latent), b(c.latent);
+      std::vector<double> u(c.input_size()), a(2 * c.latent), b(2 * c.latent);
       for (double& v : u) v = U(rng);
       eigen->evaluate(u.data(), a.data());
       torch->evaluate(u.data(), b.data());
-      for (int i = 0; i < c.latent; ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * (1.0 + std::abs(b[i])));
+      for (int i = 0; i < 2 * c.latent; ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * (1.0 + std::abs(b[i])));
     }
   }
   const Emulator e(m, Backend::eigen), t(m, Backend::torch);

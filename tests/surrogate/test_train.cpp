@@ -27,7 +27,6 @@ theta = ["lumped.rdq20.Koff"]
 activation = { "lumped.AV_delay" = 1.0, "lumped.LV_delay" = 1.0 }
 spread = { "lumped.LV_spread" = 1.0 }
 segments_key = "lumped.LV_segments"
-tension_key = "lumped.rdq20.a_XB"
 [chambers.RV]
 activation = { "lumped.AV_delay" = 1.0, "lumped.RV_delay" = 1.0 }
 [chambers.LA]
@@ -56,9 +55,10 @@ TEST(Train, BuildsNormalizedTrajectories) {
   EXPECT_EQ(set.chambers[1].features, lv.input_size() - lv.latent);
   double tmax = 0.0;
   for (double v : set.chambers[1].target) tmax = std::max(tmax, std::abs(v));
-  EXPECT_DOUBLE_EQ(tmax, 1.0);  // T_a / T_scale
-  EXPECT_GT(lv.tension_scale, 10.0);  // kPa
-  EXPECT_NEAR(lv.lambda_mean, 1.05, 0.15);
+  EXPECT_DOUBLE_EQ(tmax, lv.permissivity_scale);  // the target is P itself
+  EXPECT_GT(lv.permissivity_scale, 0.05);  // peak raw permissivity of the LV segments
+  EXPECT_LE(lv.permissivity_scale, 1.0);
+  EXPECT_GT(lv.drive_scale, 1.0);  // peak c̄/K_d: the TTP06 peak (~0.8 µM) over K_d (~0.3 µM)
   const auto* koff = set.model.input("lumped.rdq20.Koff");
   ASSERT_NE(koff, nullptr);
   EXPECT_EQ(koff->unit, "1/s");
@@ -73,7 +73,7 @@ TEST(Train, FitIsReproducibleAndTheModelQueries) {
   training::fit_chambers(spec, set2, log2, "");
   for (std::size_t c = 0; c < set1.model.chambers.size(); ++c) {
     EXPECT_EQ(set1.model.chambers[c].layers[0].W, set2.model.chambers[c].layers[0].W);  // bitwise
-    EXPECT_EQ(set1.model.chambers[c].readout_v, set2.model.chambers[c].readout_v);
+    EXPECT_EQ(set1.model.chambers[c].layers.back().b, set2.model.chambers[c].layers.back().b);
   }
   EXPECT_NE(log1.str().find("l-bfgs loss"), std::string::npos) << log1.str();
   for (const auto& [k, v] : r1.final_loss) EXPECT_TRUE(std::isfinite(v)) << k;

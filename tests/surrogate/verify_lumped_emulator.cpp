@@ -3,8 +3,9 @@
 //   models/lumped_emulator_test.csv    the 20 held-out samples (design lumped_emulator_test.toml)
 //   models/lumped_emulator_live0d.csv  column E with R_AR_SYS or C_AR_SYS 20 % outside the training range
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
-// STATUS: models/lumped_emulator.json (v1) is NOT stable in closed loop (docs/emulators.md §7): these
-// tests fail today and carry the label `slow` so that the default suite stays meaningful.
+// STATUS: the format-2 model (learned RU permissivity, exact crossbridges) is stable in closed loop but
+// its LV volumes are far off (docs/emulators.md §7): these tests fail today and carry the label `slow`
+// so that the default suite stays meaningful.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
 #include <gtest/gtest.h>

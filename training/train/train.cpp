@@ -90,7 +90,10 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
       for (const auto& [k, w] : *a) cs.spread.push_back({std::string(k.str()), w.value_or(1.0)});
     }
     cs.segments_key = (*c)["segments_key"].value_or(std::string());
-    cs.tension_key = (*c)["tension_key"].value_or(std::string());
+    if ((*c).contains("tension_key")) {
+      throw InputError(label + ": chambers." + std::string(name.str()) +
+                       ".tension_key: removed in format 2 (the crossbridge parameters, a_XB included, are exact inputs)");
+    }
     s.chambers[std::string(name.str())] = cs;
   }
   if (s.latent < 1 || s.hidden < 1 || s.hidden_layers < 1 || s.harmonics < 0 || s.dt <= 0 || s.time_scale <= 0) {
@@ -124,7 +127,6 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     net.name = X;
     net.theta = it->second.theta;
     net.activation = it->second.activation;
-    net.tension_key = it->second.tension_key;
     net.spread = it->second.spread;
     net.segments_key = it->second.segments_key;
     net.decays = spec.decays;
@@ -152,7 +154,6 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     for (const auto& a : c.activation) add_key(a.key);
     for (const auto& a : c.spread) add_key(a.key);
     add_key(c.segments_key);
-    add_key(c.tension_key);
   }
   const surrogate::EmulatedCase base = [&] {
     surrogate::EmulatorModel probe = m;
@@ -168,6 +169,24 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     const ParameterSpec* ps = registry.find(k);
     m.inputs.push_back({k, ps->unit, 1e300, -1e300, base.inputs.at(k), ps->meaning});
   }
+  // Exact inputs: numeric keys the design varied that no network reads (a_XB, circulation, ...),
+  // listed with their training ranges for calibrate, sensitivity and --describe.
+  {
+    const auto& names0 = samples.front().parameter_names;
+    for (std::size_t j = 0; j < names0.size(); ++j) {
+      if (std::find(keys.begin(), keys.end(), names0[j]) != keys.end()) continue;
+      bool varies = false;
+      for (const auto& s : samples) {
+        if (s.parameter_names.size() == names0.size() && s.parameter_values[j] != samples.front().parameter_values[j]) varies = true;
+      }
+      const ParameterSpec* ps = registry.find(names0[j]);
+      if (!varies || !ps) continue;
+      const auto at = std::find(base.parameter_names.begin(), base.parameter_names.end(), names0[j]);
+      const double reference = at == base.parameter_names.end() ? samples.front().parameter_values[j]
+                                                                 : base.parameter_values[static_cast<std::size_t>(at - base.parameter_names.begin())];
+      m.inputs.push_back({names0[j], ps->unit, 1e300, -1e300, reference, ps->meaning, false});
+    }
+  }
   for (const auto& s : samples) {
     set.overrides.push_back(s.record.overrides);
     set.biomarkers.push_back(s.biomarkers);
@@ -179,9 +198,6 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
       in.min = std::min(in.min, v);
       in.max = std::max(in.max, v);
     }
-  }
-  for (auto& c : m.chambers) {
-    if (!c.tension_key.empty()) c.tension_reference = m.input(c.tension_key)->reference;
   }
   // Split (seeded Fisher-Yates over the ok samples).
   const std::size_t n = samples.size();
@@ -211,40 +227,34 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     tr.steps = steps;
     tr.features = net.input_size() - net.latent;
     const std::string X = net.name;
-    std::vector<std::vector<double>> lambda(n, std::vector<double>(steps)), Ta(n, std::vector<double>(steps));
-    double scale = 0.0, l_sum = 0.0, l_sq = 0.0, r_sq = 0.0;
+    std::vector<std::vector<double>> lambda(n, std::vector<double>(steps)), P(n, std::vector<double>(steps));
+    double scale = 0.0, d_max = 0.0;
     for (std::size_t s = 0; s < n; ++s) {
       const ColumnTable& ser = samples[s].series;
-      if (!ser.has("t") || !ser.has("V_" + X) || !ser.has("Ta_" + X)) {
-        throw InputError(dataset_dir + ": sample " + std::to_string(set.sample_index[s]) + " has no V_" + X + "/Ta_" + X + " series");
+      if (!ser.has("t") || !ser.has("V_" + X) || !ser.has("P_" + X)) {
+        throw InputError(dataset_dir + ": sample " + std::to_string(set.sample_index[s]) + " has no V_" + X + "/P_" + X +
+                         " series (datasets written before the permissivity output: regenerate with `heartemu snapshots`)");
       }
       for (int k = 0; k < steps; ++k) {
         const double tk = k * m.dt;
         lambda[s][k] = lumped::fibre_stretch(interpolate(ser.column("t"), ser.column("V_" + X), tk), cases[s].walls[c].geometry);
-        Ta[s][k] = interpolate(ser.column("t"), ser.column("Ta_" + X), tk) / cases[s].queries[c].tension_factor;
-        scale = std::max(scale, std::abs(Ta[s][k]));
-        l_sum += lambda[s][k];
-        l_sq += lambda[s][k] * lambda[s][k];
-      }
-      for (int k = 0; k < steps; ++k) {
-        const double rate = (lambda[s][k] - lambda[s][(k + steps - 1) % steps]) / m.dt;
-        r_sq += rate * rate;
+        P[s][k] = interpolate(ser.column("t"), ser.column("P_" + X), tk);
+        scale = std::max(scale, std::abs(P[s][k]));
+        net.drive_scale = 1.0;
+        d_max = std::max(d_max, surrogate::calcium_drive(net, cases[s].queries[c], surrogate::mean_calcium(cases[s].queries[c], tk),
+                                                         lambda[s][k]));
       }
     }
-    const double count = static_cast<double>(n * steps);
-    net.lambda_mean = l_sum / count;
-    net.lambda_std = std::sqrt(std::max(l_sq / count - net.lambda_mean * net.lambda_mean, 1e-12));
-    net.rate_std = std::sqrt(std::max(r_sq / count, 1e-12));
-    net.tension_scale = scale > 0 ? scale : 1.0;
+    net.permissivity_scale = scale > 0 ? scale : 1.0;
+    net.drive_scale = d_max > 0 ? d_max : 1.0;
     tr.exogenous.resize(n * steps * tr.features);
     tr.target.resize(n * steps);
     std::vector<double> u(net.input_size());
     for (std::size_t s = 0; s < n; ++s) {
       for (int k = 0; k < steps; ++k) {
-        const double rate = (lambda[s][k] - lambda[s][(k + steps - 1) % steps]) / m.dt;
-        surrogate::chamber_inputs(net, cases[s].queries[c], k * m.dt, T, lambda[s][k], rate, u.data());
+        surrogate::chamber_inputs(net, cases[s].queries[c], k * m.dt, T, lambda[s][k], u.data());
         std::copy(u.begin() + net.latent, u.end(), tr.exogenous.begin() + (s * steps + k) * tr.features);
-        tr.target[s * steps + k] = Ta[s][k] / net.tension_scale;
+        tr.target[s * steps + k] = P[s][k];
       }
     }
     set.chambers.push_back(std::move(tr));

@@ -5,10 +5,11 @@
 /// dataset of the lumped heart, by integrating the latent ODE through time with libtorch autograd.
 ///
 /// Training is teacher-forced on the chamber volumes: each chamber's network is driven by the FOM's
-/// own V(t) (hence λ_f and λ̇_f), the beat phase and θ, integrated from z = 0 over `warmup_beats`
-/// beats without gradient and then one beat whose active tension T_a(t) is compared with the FOM's
-/// (mean squared error of T_a/T_scale). Chambers are independent given their volumes, so each is
-/// trained alone. Adam, then L-BFGS (strong Wolfe), early stopping on the validation loss (the best
+/// own V(t) (hence the calcium drive c̄/K_d(SL0 λ_f)), the beat phase, activation features and θ, integrated from z = 0
+/// over `warmup_beats` beats without gradient and then one beat whose permissivity P̄(t) is compared
+/// with the FOM's (series P_<X>; mean squared error). The RU do not feel the crossbridges,
+/// so this target does not depend on the crossbridge parameters, the load or the circulation, and
+/// chambers are independent given their volumes: each is trained alone. Adam, then L-BFGS (strong Wolfe), early stopping on the validation loss (the best
 /// parameters are kept), seeded (std::mt19937_64 split and torch::manual_seed), one thread.
 /// The closed-loop errors (biomarkers of the emulator coupled to the live 0D circulation against
 /// the FOM) of the validation split, the test split and an optional held-out dataset are stored in
@@ -28,7 +29,6 @@ struct ChamberTrainSpec {
   std::vector<surrogate::ActivationTerm> activation;
   std::vector<surrogate::ActivationTerm> spread;
   std::string segments_key;
-  std::string tension_key;
 };
 
 struct TrainSpec {
@@ -64,7 +64,7 @@ struct ChamberTrajectories {
   int steps = 0;                                 ///< per beat
   int features = 0;                              ///< exogenous inputs (input_size - latent)
   std::vector<double> exogenous;                 ///< [sample][step][feature]
-  std::vector<double> target;                    ///< [sample][step] T_a / (factor T_scale)
+  std::vector<double> target;                    ///< [sample][step] P̄ [-]
 };
 
 struct TrainingSet {

@@ -18,16 +18,10 @@ using torch::Tensor;
 
 struct Net {
   std::vector<Tensor> W, b;  ///< hidden layers (tanh) then the output layer
-  Tensor rw, rv, rb;         ///< readout: latent, feed-through of the known inputs, bias
-  Tensor length;             ///< (α, β) of the length factor 1 + α ℓ + β ℓ²
   int latent = 0;
   std::vector<Tensor> parameters() const {
     std::vector<Tensor> p;
     for (std::size_t l = 0; l < W.size(); ++l) p.push_back(W[l]), p.push_back(b[l]);
-    p.push_back(rw);
-    p.push_back(rv);
-    p.push_back(rb);
-    p.push_back(length);
     return p;
   }
   Net clone() const {
@@ -35,10 +29,6 @@ struct Net {
     n.latent = latent;
     for (const auto& t : W) n.W.push_back(t.detach().clone().set_requires_grad(true));
     for (const auto& t : b) n.b.push_back(t.detach().clone().set_requires_grad(true));
-    n.rw = rw.detach().clone().set_requires_grad(true);
-    n.rv = rv.detach().clone().set_requires_grad(true);
-    n.rb = rb.detach().clone().set_requires_grad(true);
-    n.length = length.detach().clone().set_requires_grad(true);
     return n;
   }
 };
@@ -50,29 +40,27 @@ Net init_net(int latent, int features, int hidden, int hidden_layers) {
   n.latent = latent;
   int cols = latent + features;
   for (int l = 0; l <= hidden_layers; ++l) {
-    const int rows = l < hidden_layers ? hidden : latent;
+    const int rows = l < hidden_layers ? hidden : 2 * latent;  // output: gate targets, rates
     const double a = std::sqrt(6.0 / (rows + cols)) * (l < hidden_layers ? 1.0 : 0.5);
     n.W.push_back((torch::rand({rows, cols}, kF64) * 2.0 - 1.0).mul(a).set_requires_grad(true));
     n.b.push_back(torch::zeros({rows}, kF64).set_requires_grad(true));
     cols = rows;
   }
-  Tensor rw = torch::zeros({latent}, kF64);
-  rw[0] = 1.0;
-  n.rw = rw.set_requires_grad(true);
-  n.rv = torch::zeros({features - 2}, kF64).set_requires_grad(true);
-  n.rb = torch::zeros({1}, kF64).set_requires_grad(true);
-  n.length = torch::zeros({2}, kF64).set_requires_grad(true);
   return n;
 }
 
-Tensor step(const Net& n, const Tensor& z, const Tensor& pre_k, const Tensor& Wz, double h) {
+/// The gated update of surrogate/latent_chamber.cpp: z + (1 − exp(−k dt))(σ(o_a) − z), k = softplus(o_k)/τ.
+Tensor step(const Net& n, const Tensor& z, const Tensor& pre_k, const Tensor& Wz, double dt, double tau) {
   Tensor a = torch::tanh(torch::addmm(pre_k, z, Wz.t()));
   for (std::size_t l = 1; l + 1 < n.W.size(); ++l) a = torch::tanh(torch::addmm(n.b[l], a, n.W[l].t()));
-  return z + h * torch::addmm(n.b.back(), a, n.W.back().t());
+  const Tensor o = torch::addmm(n.b.back(), a, n.W.back().t());
+  const Tensor target = torch::sigmoid(o.slice(1, 0, n.latent));
+  const Tensor rate = torch::softplus(o.slice(1, n.latent)) / tau;
+  return z - torch::expm1(-rate * dt) * (target - z);
 }
 
-/// Predicted normalized tension [steps, batch] over the last of warmup + 1 beats.
-Tensor rollout(const Net& n, const Tensor& ext, int warmup, double h) {
+/// Predicted permissivity P̄ = z_0 [steps, batch] over the last of warmup + 1 beats.
+Tensor rollout(const Net& n, const Tensor& ext, int warmup, double dt, double tau) {
   const int64_t steps = ext.size(0), batch = ext.size(1), m = n.latent;
   const Tensor Wz = n.W[0].slice(1, 0, m);
   const Tensor We = n.W[0].slice(1, m);
@@ -83,18 +71,16 @@ Tensor rollout(const Net& n, const Tensor& ext, int warmup, double h) {
     const Tensor pre_d = pre.detach();
     const Tensor Wz_d = Wz.detach();
     for (int w = 0; w < warmup; ++w) {
-      for (int64_t k = 0; k < steps; ++k) z = step(n, z, pre_d[k], Wz_d, h);
+      for (int64_t k = 0; k < steps; ++k) z = step(n, z, pre_d[k], Wz_d, dt, tau);
     }
   }
   std::vector<Tensor> zs;
   zs.reserve(steps);
   for (int64_t k = 0; k < steps; ++k) {
     zs.push_back(z);
-    z = step(n, z, pre[k], Wz, h);
+    z = step(n, z, pre[k], Wz, dt, tau);
   }
-  const Tensor amplitude = torch::matmul(torch::stack(zs), n.rw) + torch::matmul(ext.slice(2, 2), n.rv) + n.rb;
-  const Tensor l = ext.select(2, 0);  // (λ_n − λ̄)/s_λ
-  return amplitude * (1.0 + n.length[0] * l + n.length[1] * l * l);
+  return torch::stack(zs).select(2, 0);
 }
 
 void export_net(const Net& n, surrogate::ChamberNet& net) {
@@ -109,13 +95,6 @@ void export_net(const Net& n, surrogate::ChamberNet& net) {
     L.b.assign(b.data_ptr<double>(), b.data_ptr<double>() + b.numel());
     net.layers.push_back(std::move(L));
   }
-  const Tensor rw = n.rw.detach().contiguous();
-  net.readout_w.assign(rw.data_ptr<double>(), rw.data_ptr<double>() + rw.numel());
-  const Tensor rv = n.rv.detach().contiguous();
-  net.readout_v.assign(rv.data_ptr<double>(), rv.data_ptr<double>() + rv.numel());
-  net.readout_b = n.rb.item<double>();
-  net.length_alpha = n.length[0].item<double>();
-  net.length_beta = n.length[1].item<double>();
 }
 
 /// [steps, batch, features] and [steps, batch] of the samples with split == which.
@@ -163,10 +142,10 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
     gather(tr, set.split, 0, ext, target);
     gather(tr, set.split, 1, vext, vtarget);
     const bool has_val = vext.defined();
-    const double h = set.model.dt / net.time_scale;
+    const double dt = set.model.dt, tau = net.time_scale;
     Net n = nets[c];
     auto loss_of = [&](const Net& nn, const Tensor& e, const Tensor& t) {
-      return torch::mean(torch::square(rollout(nn, e, spec.warmup_beats, h) - t));
+      return torch::mean(torch::square(rollout(nn, e, spec.warmup_beats, dt, tau) - t));
     };
     auto val_loss = [&](const Net& nn) {
       torch::NoGradGuard g;
@@ -247,8 +226,8 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
     report.final_loss[net.name + ".train"] = train_loss;
     report.final_loss[net.name + ".validation"] = best_val;
     progress << "train " << net.name << ": done, loss " << format_number(train_loss) << " validation "
-             << format_number(best_val) << " (relative RMS " << format_number(std::sqrt(best_val)) << " of T_scale "
-             << format_number(net.tension_scale) << " kPa)\n" << std::flush;
+             << format_number(best_val) << " (relative RMS " << format_number(std::sqrt(best_val)) << "; largest training P "
+             << format_number(net.permissivity_scale) << ")\n" << std::flush;
   };
   const int threads = std::max(1, std::min<int>(spec.threads, static_cast<int>(nc)));
   std::vector<std::thread> pool;

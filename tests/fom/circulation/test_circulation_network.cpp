@@ -75,7 +75,7 @@ TEST_P(VolumeConservation, TwentyBeatsToOneInABillion) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, VolumeConservation,
-                         ::testing::Values("cvode", "explicit_euler", "implicit_euler"));
+                         ::testing::Values("cvode", "explicit_euler", "implicit_euler", "bdf2"));
 
 TEST(ClosedLoop, StrokeVolumesOfBothVentriclesAgreeAtTheLimitCycle) {
   auto s = testing::setup_from_case("[circulation]\nmin_beats = 30\nmax_beats = 30\n");

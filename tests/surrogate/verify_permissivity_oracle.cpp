@@ -1,0 +1,126 @@
+// The exact part of the emulator (surrogate/emulator_model.hpp: total crossbridge moments, f_SO, the
+// one-fibre wall, the live 0D circulation, the emulator's staggered implicit-Euler scheme) driven by
+// a perfect "network": the FOM's own 16 regulatory-unit states of every segment, integrated alongside
+// by BDF2 at the emulator's step (as the FOM's partitioned scheme) from the calcium drive of the
+// live stretch. The differences to the FOM's biomarkers are the error of the emulator's structure
+// and time scheme alone, with no learning: the budget the network's error adds to.
+// Samples: tests/surrogate/data/lumped_emulator_live0d (column E with R_AR_SYS / C_AR_SYS at ±20 %).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "fom/lumped/ru_implicit.hpp"
+#include "surrogate/emulator_run.hpp"
+#include "surrogate/emulator_setup.hpp"
+#include "synthetic_model.hpp"
+#include "training/sample_file.hpp"
+
+using namespace heartemu;
+
+namespace {
+double periodic_interpolate(const std::vector<double>& t, const std::vector<double>& v, double T, double tq) {
+  const double s = std::fmod(tq, T);
+  const auto it = std::upper_bound(t.begin(), t.end(), s);
+  const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - t.begin(), 1), t.size() - 1);
+  const double a = (s - t[k - 1]) / (t[k] - t[k - 1]);
+  return (1 - a) * v[k - 1] + a * v[k];
+}
+
+/// The FOM's RU of every segment of every chamber, stepped by implicit Euler at dt.
+struct RuOracle {
+  struct Segment {
+    std::array<double, 16> x{}, previous{};
+    bool has_previous = false;
+    std::unique_ptr<lumped::RuImplicit> solver;
+  };
+  struct Chamber {
+    cell::Rdq20Parameters p;
+    std::shared_ptr<const lumped::PeriodicCalcium> calcium;
+    std::vector<double> times;
+    std::vector<Segment> segments;
+  };
+  std::vector<Chamber> chambers;
+  double dt = 1e-3;
+  RuOracle(const surrogate::EmulatedCase& ec, double dt_) : dt(dt_) {
+    for (std::size_t c = 0; c < ec.walls.size(); ++c) {
+      Chamber ch{ec.walls[c].rdq20, ec.queries[c].calcium, ec.queries[c].segment_times, {}};
+      for (std::size_t i = 0; i < ch.times.size(); ++i) {
+        Segment s;
+        s.solver = std::make_unique<lumped::RuImplicit>(cell::make_rdq20_kinetics(ch.p));
+        ch.segments.push_back(std::move(s));
+      }
+      chambers.push_back(std::move(ch));
+    }
+  }
+  double operator()(std::size_t c, double t, double lambda) {
+    Chamber& ch = chambers[c];
+    const double SL = ch.p.SL0 * lambda;
+    double P = 0.0;
+    for (std::size_t i = 0; i < ch.segments.size(); ++i) {
+      auto& s = ch.segments[i];
+      const double ca = (*ch.calcium)(t - ch.times[i]);
+      if (t == 0.0) {
+        const cell::Rdq20State x = cell::rdq20_steady_state(ca, SL, 0.0, ch.p);
+        std::copy(x.begin(), x.begin() + 16, s.x.begin());
+      } else {
+        // BDF2 (implicit Euler on the first step): a0 x+ − (b1 x + b2 x−) = h f(x+).
+        std::array<double, 16> history = s.x;
+        double a0 = 1.0;
+        if (s.has_previous) {
+          for (int k = 0; k < 16; ++k) history[k] = 2.0 * s.x[k] - 0.5 * s.previous[k];
+          a0 = 1.5;
+        }
+        s.previous = s.x;
+        s.has_previous = true;
+        EXPECT_TRUE(s.solver->solve(s.x.data(), history.data(), dt, a0, cell::rdq20_calcium_binding_rate(SL, ch.p) * ca));
+      }
+      for (int a = 0; a < 2; ++a) {
+        for (int r = 0; r < 2; ++r) {
+          for (int B = 0; B < 2; ++B) P += s.x[cell::rdq20_index::ru(a, 1, r, B)];
+        }
+      }
+    }
+    return P / static_cast<double>(ch.segments.size());
+  }
+};
+
+}  // namespace
+
+TEST(PermissivityOracle, FomRegulatoryUnitsThroughTheExactCrossbridgesReproduceTheFom) {
+  const std::string dir = std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d/samples/";
+  auto model = surrogate::synthetic::synthetic_model();
+  if (const char* e = std::getenv("HEARTEMU_ORACLE_DT")) model.dt = std::atof(e);
+  const surrogate::Emulator emulator(model);
+  double worst_volume = 0.0, worst_flow = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    char name[64];
+    std::snprintf(name, sizeof name, "sample_%06d.h5", i);
+    const auto sample = training::read_sample(dir + name, true);
+    const auto& t = sample.series.column("t");
+    surrogate::QueryOptions o;
+    RuOracle oracle(surrogate::emulated_case(emulator.model(), sample.record.overrides), emulator.model().dt);
+    // HEARTEMU_ORACLE_LV_GAIN=g multiplies the LV's P̄ by g (a sensitivity probe: how a learned gain
+    // error maps to the biomarkers; docs/emulators.md §7).
+    const double gain = std::getenv("HEARTEMU_ORACLE_LV_GAIN") ? std::atof(std::getenv("HEARTEMU_ORACLE_LV_GAIN")) : 1.0;
+    o.prescribed_permissivity = [&](std::size_t c, double tq, double lambda) {
+      const double P = oracle(c, tq, lambda);
+      return emulator.model().chambers[c].name == "LV" ? std::min(1.0, gain * P) : P;
+    };
+    const auto q = emulator.query(sample.record.overrides, o);
+    EXPECT_TRUE(q.converged) << name << ": " << q.beats << " beats, last change " << q.cycle_changes.back();
+    std::printf("%s (%s)\n", name, sample.record.overrides.empty() ? "" : sample.record.overrides.back().c_str());
+    for (const char* k : {"EDV_LV", "ESV_LV", "SV_LV", "pmax_LV", "EDV_RV", "ESV_RV", "SV_RV", "pmax_RV", "Qmax_AV", "Qmax_PV"}) {
+      const double f = sample.biomarkers.at(k), e = q.biomarkers.at(k);
+      const double rel = std::abs(e - f) / std::abs(f);
+      std::printf("  %-8s FOM %8.3f  oracle %8.3f  rel %+.5f\n", k, f, e, (e - f) / f);
+      (k[0] == 'Q' ? worst_flow : worst_volume) = std::max(k[0] == 'Q' ? worst_flow : worst_volume, rel);
+    }
+  }
+  std::printf("worst relative error: volumes/pressures %.5f, peak flows %.5f\n", worst_volume, worst_flow);
+  // Measured 0.0015 / 0.0002 (BDF2 at 1 ms): gate at a quarter of the 2 % / 5 % budget.
+  EXPECT_LT(worst_volume, 0.005);
+  EXPECT_LT(worst_flow, 0.005);
+}
+
