@@ -64,7 +64,8 @@ struct ModelInput {
   double reference = 0.0;  ///< value of the base case
   std::string meaning;
   /// true: fed to a chamber network (θ, activation times); false: a key the training design varied
-  /// that the emulator takes exactly (crossbridge parameters such as a_XB, the circulation).
+  /// that no network reads as θ: it enters the exact part (crossbridge parameters such as a_XB, the
+  /// circulation) or, for Kd0 and alphaKd, the calcium drive c/K_d(SL) whose effect is learned.
   bool learned = true;
 };
 
