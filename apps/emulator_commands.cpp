@@ -13,6 +13,7 @@
 #include "core/hemodynamic_biomarkers.hpp"
 #include "core/io/run_writer.hpp"
 #include "core/output_files.hpp"
+#include "core/text_file.hpp"
 #include "core/text_format.hpp"
 #include "surrogate/calibrate.hpp"
 #include "surrogate/compare.hpp"
@@ -28,14 +29,6 @@ namespace {
 std::string default_out(const std::string& out_dir, const std::string& what, const std::string& path) {
   if (!out_dir.empty()) return out_dir;
   return "out/" + what + "_" + std::filesystem::path(path).stem().string();
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void print_map(const std::map<std::string, double>& m, std::ostream& out) {
@@ -86,7 +79,7 @@ std::string describe_json(const surrogate::EmulatorModel& m, const std::string& 
 /// Rows of a points CSV: header keys (optional first column "sample"), then values.
 void read_points(const std::string& path, std::vector<std::string>& keys, std::vector<std::vector<std::string>>& rows,
                  std::vector<std::string>& labels) {
-  std::istringstream in(read_text(path));
+  std::istringstream in(read_text_file(path));
   std::string line;
   if (!std::getline(in, line)) throw InputError(path + ": empty");
   keys = split(line, ',');

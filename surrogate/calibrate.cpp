@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/text_file.hpp"
 #include "core/text_format.hpp"
 #include "training/samplers.hpp"
 
@@ -73,11 +74,7 @@ CalibrationSpec parse_calibration_spec(const std::string& text, const std::strin
 }
 
 CalibrationSpec load_calibration_spec(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_calibration_spec(s.str(), path);
+  return parse_calibration_spec(read_text_file(path), path);
 }
 
 std::vector<double> nelder_mead(const std::function<double(const std::vector<double>&)>& f, std::vector<double> x0,

@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "core/report/html_report.hpp"
+#include "core/text_file.hpp"
 #include "core/text_format.hpp"
 #include "training/dataset.hpp"
 #include "training/json.hpp"
@@ -15,14 +16,6 @@
 namespace heartemu::surrogate {
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 ColumnTable parse_csv(const std::string& text) {
   ColumnTable t;
@@ -87,12 +80,12 @@ const std::vector<std::string>& key_biomarkers() {
 RunData read_run(const std::string& directory) {
   RunData r;
   r.label = directory;
-  const training::JsonValue j = training::parse_json(read_text(directory + "/biomarkers.json"));
+  const training::JsonValue j = training::parse_json(read_text_file(directory + "/biomarkers.json"));
   for (const auto& [k, v] : j.members) {
     r.biomarkers[k] = v.type == training::JsonValue::Type::number ? v.number : std::nan("");
   }
   std::ifstream probe(directory + "/series.csv");
-  if (probe) r.series = parse_csv(read_text(directory + "/series.csv"));
+  if (probe) r.series = parse_csv(read_text_file(directory + "/series.csv"));
   return r;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "core/report/html_report.hpp"
+#include "core/text_file.hpp"
 #include "core/text_format.hpp"
 #include "surrogate/compare.hpp"
 
@@ -54,11 +55,7 @@ SensitivitySpec parse_sensitivity_spec(const std::string& text, const std::strin
 }
 
 SensitivitySpec load_sensitivity_spec(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_sensitivity_spec(s.str(), path);
+  return parse_sensitivity_spec(read_text_file(path), path);
 }
 
 SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpec& spec, std::ostream& progress) {

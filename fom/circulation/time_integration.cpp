@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/small_lu.hpp"
 #include "core/text_format.hpp"
 
 namespace heartemu::circulation {
@@ -38,46 +39,6 @@ FixedStepper::FixedStepper(const Network& network, Integrator scheme)
   pivots_.resize(n);
 }
 
-namespace {
-/// In-place LU factorization with partial pivoting of the n x n row-major matrix a.
-void lu_factor(std::vector<double>& a, std::vector<int>& pivots, std::size_t n) {
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t p = k;
-    for (std::size_t i = k + 1; i < n; ++i) {
-      if (std::fabs(a[i * n + k]) > std::fabs(a[p * n + k])) p = i;
-    }
-    pivots[k] = static_cast<int>(p);
-    if (p != k) {
-      for (std::size_t j = 0; j < n; ++j) std::swap(a[k * n + j], a[p * n + j]);
-    }
-    const double pivot = a[k * n + k];
-    for (std::size_t i = k + 1; i < n; ++i) {
-      a[i * n + k] /= pivot;
-      const double factor = a[i * n + k];
-      if (factor == 0.0) continue;
-      for (std::size_t j = k + 1; j < n; ++j) a[i * n + j] -= factor * a[k * n + j];
-    }
-  }
-}
-
-/// Solves L U x = P b in place with the factors of lu_factor.
-void lu_solve(const std::vector<double>& a, const std::vector<int>& pivots, std::vector<double>& b,
-              std::size_t n) {
-  for (std::size_t k = 0; k < n; ++k) {
-    if (static_cast<std::size_t>(pivots[k]) != k) std::swap(b[k], b[pivots[k]]);
-  }
-  for (std::size_t i = 1; i < n; ++i) {
-    double s = b[i];
-    for (std::size_t j = 0; j < i; ++j) s -= a[i * n + j] * b[j];
-    b[i] = s;
-  }
-  for (std::size_t k = n; k-- > 0;) {
-    double s = b[k];
-    for (std::size_t j = k + 1; j < n; ++j) s -= a[k * n + j] * b[j];
-    b[k] = s / a[k * n + k];
-  }
-}
-}  // namespace
 
 void FixedStepper::step(double t, double dt, std::vector<double>& y) {
   if (scheme_ == Integrator::explicit_euler) {
@@ -136,9 +97,8 @@ void FixedStepper::refresh_iteration_matrix(double t_new, double dt, const std::
     }
   }
   rhs_evaluations_ += static_cast<long>(n + 1);
-  lu_factor(jacobian_, pivots_, n);
   matrix_dt_ = dt;
-  matrix_valid_ = true;
+  matrix_valid_ = small_lu_factor(jacobian_.data(), pivots_.data(), n);
 }
 
 bool FixedStepper::implicit_solve(double t, double dt_full, double gamma, const std::vector<double>& history,
@@ -156,12 +116,13 @@ bool FixedStepper::implicit_solve(double t, double dt_full, double gamma, const 
     z_ = guess && attempt == 0 ? *guess : y;
     for (int iteration = 0; iteration < max_iterations; ++iteration) {
       if (full_newton || !matrix_valid_ || matrix_dt_ != dt) refresh_iteration_matrix(t_new, dt, z_);
+      if (!matrix_valid_) break;  // singular iteration matrix: this attempt fails
       ++newton_iterations_;
       // G(z) = z - y - dt f(t+dt, z);  M delta = -G(z).
       network_.rhs(t_new, z_.data(), f_.data());
       ++rhs_evaluations_;
       for (std::size_t i = 0; i < n; ++i) residual_[i] = -(z_[i] - history[i] - dt * f_[i]);
-      lu_solve(jacobian_, pivots_, residual_, n);
+      small_lu_solve(jacobian_.data(), pivots_.data(), residual_.data(), n);
       double update = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
         z_[i] += residual_[i];

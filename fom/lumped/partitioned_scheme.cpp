@@ -12,7 +12,7 @@
 #include "fom/lumped/crossbridge_bdf.hpp"
 #include "fom/lumped/ru_implicit.hpp"
 #include "fom/lumped/series_segments.hpp"
-#include "fom/lumped/small_lu.hpp"
+#include "core/small_lu.hpp"
 
 namespace heartemu::lumped {
 

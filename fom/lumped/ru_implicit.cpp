@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fom/lumped/small_lu.hpp"
+#include "core/small_lu.hpp"
 
 namespace heartemu::lumped {
 

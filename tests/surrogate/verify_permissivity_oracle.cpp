@@ -20,13 +20,6 @@
 using namespace heartemu;
 
 namespace {
-double periodic_interpolate(const std::vector<double>& t, const std::vector<double>& v, double T, double tq) {
-  const double s = std::fmod(tq, T);
-  const auto it = std::upper_bound(t.begin(), t.end(), s);
-  const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - t.begin(), 1), t.size() - 1);
-  const double a = (s - t[k - 1]) / (t[k] - t[k - 1]);
-  return (1 - a) * v[k - 1] + a * v[k];
-}
 
 /// The FOM's RU of every segment of every chamber, stepped by implicit Euler at dt.
 struct RuOracle {
@@ -98,7 +91,6 @@ TEST(PermissivityOracle, FomRegulatoryUnitsThroughTheExactCrossbridgesReproduceT
     char name[64];
     std::snprintf(name, sizeof name, "sample_%06d.h5", i);
     const auto sample = training::read_sample(dir + name, true);
-    const auto& t = sample.series.column("t");
     surrogate::QueryOptions o;
     RuOracle oracle(surrogate::emulated_case(emulator.model(), sample.record.overrides), emulator.model().dt);
     // HEARTEMU_ORACLE_LV_GAIN=g multiplies the LV's P̄ by g (a sensitivity probe: how a learned gain

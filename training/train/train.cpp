@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/text_file.hpp"
 #include "core/text_format.hpp"
 #include "fom/lumped/one_fibre.hpp"
 #include "surrogate/compare.hpp"
@@ -20,14 +21,6 @@
 namespace heartemu::training {
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Linear interpolation of (t, v) at t_q (t increasing).
 double interpolate(const std::vector<double>& t, const std::vector<double>& v, double tq) {
@@ -105,7 +98,7 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   return s;
 }
 
-TrainSpec load_train_spec(const std::string& path) { return parse_train_spec(read_text(path), path); }
+TrainSpec load_train_spec(const std::string& path) { return parse_train_spec(read_text_file(path), path); }
 
 TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset_dir) {
   TrainingSet set;
@@ -115,7 +108,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
   surrogate::EmulatorModel& m = set.model;
   m.name = spec.name;
   m.kind = id.kind;
-  m.base_case = read_text(paths.base_case());
+  m.base_case = read_text_file(paths.base_case());
   m.case_label = spec.case_label.empty() ? paths.base_case() : spec.case_label;
   m.dt = spec.dt;
   m.dataset = {{"path", dataset_dir},           {"design_name", id.design_name}, {"design_sha256", id.design_sha256},
