@@ -10,5 +10,6 @@ target_link_libraries(heartemu_surrogate PRIVATE heartemu::torch)
 # Kept apart from heartemu_training so that the ensemble tools do not link libtorch.
 heartemu_add_library(heartemu_train SOURCES
   ${PROJECT_SOURCE_DIR}/training/train/train.cpp ${PROJECT_SOURCE_DIR}/training/train/train_torch.cpp
+  ${PROJECT_SOURCE_DIR}/training/train/ru_response.cpp
   LINKS heartemu_surrogate heartemu_training heartemu::toml)
 target_link_libraries(heartemu_train PRIVATE heartemu::torch)

@@ -5,10 +5,17 @@
 // it writes loads and answers a query.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
+#include "fom/lumped/one_fibre.hpp"
 #include "surrogate/emulator_run.hpp"
+#include "surrogate/emulator_setup.hpp"
+#include "synthetic_model.hpp"
+#include "training/sample_file.hpp"
+#include "training/train/ru_response.hpp"
 #include "training/train/train.hpp"
 
 using namespace heartemu;
@@ -85,4 +92,42 @@ TEST(Train, FitIsReproducibleAndTheModelQueries) {
   const auto q = e.query({}, o);
   EXPECT_TRUE(std::isfinite(q.biomarkers.at("EDV_LV")));
   std::filesystem::remove(path);
+}
+
+// The RU response used for augmentation (training/train/ru_response.hpp) is the FOM's: driven by the
+// FOM's own stretch history and parameters it reproduces the FOM's permissivity series P_<X>.
+TEST(Train, RegulatoryUnitResponseReproducesTheFomPermissivity) {
+  const auto sample = training::read_sample(dataset() + "/samples/sample_000000.h5", true);
+  const auto model = surrogate::synthetic::synthetic_model();
+  const auto ec = surrogate::emulated_case(model, sample.record.overrides);
+  const auto& t = sample.series.column("t");
+  for (std::size_t c = 0; c < model.chambers.size(); ++c) {
+    const std::string X = model.chambers[c].name;
+    const auto& V = sample.series.column("V_" + X);
+    const auto& P = sample.series.column("P_" + X);
+    std::vector<double> lambda;
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) lambda.push_back(lumped::fibre_stretch(V[k], ec.walls[c].geometry));
+    const auto R = training::ru_permissivity(ec.walls[c], ec.queries[c], lambda, 1e-3, 3);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < R.size(); ++k) worst = std::max(worst, std::abs(R[k] - P[k]));
+    std::printf("%s: max |P_RU - P_FOM| = %.2e\n", X.c_str(), worst);
+    EXPECT_LT(worst, 2e-4) << X;  // measured 5e-6 .. 5e-5 (BDF2 at 1 ms on both sides)
+  }
+}
+
+TEST(Train, AugmentationAddsTrainingTrajectoriesOnly) {
+  auto spec = training::parse_train_spec(kSpec, "toy.toml");
+  spec.augment = 1;
+  const auto set = training::build_training_set(spec, dataset());
+  ASSERT_EQ(set.split.size(), 7u);  // 4 samples (3 train, 1 validation) + 3 augmented
+  EXPECT_EQ(std::count(set.split.begin(), set.split.end(), 0), 6);
+  EXPECT_EQ(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL), 3);
+  for (const auto& tr : set.chambers) {
+    EXPECT_EQ(tr.target.size(), 7u * tr.steps);
+    EXPECT_EQ(tr.exogenous.size(), 7u * tr.steps * tr.features);
+    for (double v : tr.target) {
+      EXPECT_GE(v, 0.0);
+      EXPECT_LE(v, 1.0);
+    }
+  }
 }

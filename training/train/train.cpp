@@ -17,6 +17,7 @@
 #include "surrogate/emulator_setup.hpp"
 #include "training/dataset.hpp"
 #include "training/sample_file.hpp"
+#include "training/train/ru_response.hpp"
 
 namespace heartemu::training {
 
@@ -67,6 +68,8 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.test_fraction = t["test_fraction"].value_or(s.test_fraction);
   s.checkpoint_every = t["checkpoint_every"].value_or(s.checkpoint_every);
   s.threads = t["threads"].value_or(s.threads);
+  s.augment = t["augment"].value_or(s.augment);
+  s.augment_stretch = t["augment_stretch"].value_or(s.augment_stretch);
   const toml::table* chambers = tbl["chambers"].as_table();
   if (!chambers || chambers->empty()) throw InputError(label + ": [chambers.<X>] tables are required");
   for (const auto& [name, node] : *chambers) {
@@ -99,6 +102,56 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
 }
 
 TrainSpec load_train_spec(const std::string& path) { return parse_train_spec(read_text_file(path), path); }
+
+namespace {
+
+/// Appends spec.augment RU-response trajectories per training sample (train.hpp, ru_response.hpp).
+void augment_training_set(const TrainSpec& spec, TrainingSet& set, const std::vector<surrogate::EmulatedCase>& cases,
+                          const std::vector<std::vector<std::vector<double>>>& lambdas, int steps, double T) {
+  if (spec.augment <= 0) return;
+  const surrogate::EmulatorModel& m = set.model;
+  std::vector<std::size_t> train;
+  for (std::size_t s = 0; s < set.split.size(); ++s) {
+    if (set.split[s] == 0) train.push_back(s);
+  }
+  std::mt19937_64 rng(spec.seed ^ 0x5eedULL);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (std::size_t s : train) {
+    for (int a = 0; a < spec.augment; ++a) {
+      // Redraw the inputs the RU respond to: the learned keys and the RDQ20 keys (Kd0), not a_XB.
+      std::vector<std::string> overrides = set.overrides[s];
+      for (const auto& in : m.inputs) {
+        const bool ru_key = in.learned || (in.key.rfind("lumped.rdq20.", 0) == 0 && in.key != "lumped.rdq20.a_XB");
+        if (!ru_key || !(in.max > in.min) || in.key == "lumped.LV_segments") continue;
+        overrides.push_back(in.key + "=" + format_number_exact(in.min + U(rng) * (in.max - in.min)));
+      }
+      const surrogate::EmulatedCase ec = surrogate::emulated_case(m, overrides);
+      for (std::size_t c = 0; c < m.chambers.size(); ++c) {
+        const surrogate::ChamberNet& net = m.chambers[c];
+        ChamberTrajectories& tr = set.chambers[c];
+        const std::vector<double>& l0 = lambdas[c][s];
+        double mean = 0.0;
+        for (double v : l0) mean += v / static_cast<double>(l0.size());
+        const double scale = 1.0 + spec.augment_stretch * (2.0 * U(rng) - 1.0), shift = 0.02 * (2.0 * U(rng) - 1.0);
+        std::vector<double> l(l0.size());
+        for (std::size_t k = 0; k < l.size(); ++k) l[k] = mean + scale * (l0[k] - mean) + shift;
+        const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], l, m.dt, 3);
+        std::vector<double> u(net.input_size());
+        for (int k = 0; k < steps; ++k) {
+          surrogate::chamber_inputs(net, ec.queries[c], k * m.dt, T, l[k], u.data());
+          tr.exogenous.insert(tr.exogenous.end(), u.begin() + net.latent, u.end());
+          tr.target.push_back(P[k]);
+        }
+      }
+      set.split.push_back(0);
+      set.sample_index.push_back(-1);  // augmented: no dataset sample
+      set.overrides.push_back(overrides);
+      set.biomarkers.emplace_back();
+    }
+  }
+}
+
+}  // namespace
 
 TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset_dir) {
   TrainingSet set;
@@ -214,6 +267,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
   for (const auto& c : cases) {
     if (std::abs(c.setup.circulation.T_HB - T) > 1e-12) throw InputError(dataset_dir + ": T_HB varies across samples");
   }
+  std::vector<std::vector<std::vector<double>>> lambdas;  // [chamber][sample][step]
   for (std::size_t c = 0; c < m.chambers.size(); ++c) {
     surrogate::ChamberNet& net = m.chambers[c];
     ChamberTrajectories tr;
@@ -251,7 +305,9 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
       }
     }
     set.chambers.push_back(std::move(tr));
+    lambdas.push_back(std::move(lambda));
   }
+  augment_training_set(spec, set, cases, lambdas, steps, T);
   return set;
 }
 
@@ -261,20 +317,23 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   TrainingSet set = build_training_set(spec, dataset_dir);
   int counts[3] = {0, 0, 0};
   for (int s : set.split) ++counts[s];
-  progress << "train: " << set.sample_index.size() << " ok samples (" << counts[0] << " train, " << counts[1]
-           << " validation, " << counts[2] << " test)\n";
+  const long augmented = std::count(set.sample_index.begin(), set.sample_index.end(), -1LL);
+  progress << "train: " << set.sample_index.size() - augmented << " ok samples (" << counts[0] - augmented << " train + "
+           << augmented << " RU-augmented, " << counts[1] << " validation, " << counts[2] << " test)\n";
   const TrainReport report = fit_chambers(spec, set, progress, out_path + ".checkpoint");
   surrogate::EmulatorModel& m = set.model;
   for (const auto& [k, v] : report.final_loss) m.errors["teacher_forced_loss"][k] = v;
   m.training = {{"spec", spec.spec_text},
                 {"seed", std::to_string(spec.seed)},
-                {"train_samples", std::to_string(counts[0])},
+                {"train_samples", std::to_string(counts[0] - augmented)},
+                {"augmented_trajectories", std::to_string(augmented)},
                 {"validation_samples", std::to_string(counts[1])},
                 {"test_samples", std::to_string(counts[2])},
                 {"fit_wall_seconds", format_number(report.wall_seconds)}};
   std::string split_text;
   for (std::size_t i = 0; i < set.split.size(); ++i) {
-    split_text += (i ? "," : "") + std::to_string(set.sample_index[i]) + ":" + "tvs"[set.split[i]];
+    if (set.sample_index[i] < 0) continue;  // augmented trajectories (train.hpp)
+    split_text += (split_text.empty() ? "" : ",") + std::to_string(set.sample_index[i]) + ":" + "tvs"[set.split[i]];
   }
   m.training["split"] = split_text;  // index:t(rain)/v(alidation)/s (test)
   surrogate::save_model(out_path, m);  // before the closed-loop checks, which may fail

@@ -51,6 +51,12 @@ struct TrainSpec {
   double validation_fraction = 0.125;
   double test_fraction = 0.0;
   int threads = 1;                 ///< chambers fitted in parallel (results do not depend on it)
+  /// RU-response augmentation (ru_response.hpp): per training sample, this many extra trajectories
+  /// with the RU parameters and conduction keys redrawn in their training ranges and the stretch
+  /// history rescaled about its mean by (1 + a), a ∈ ±augment_stretch, and shifted by b ∈ ±0.02;
+  /// targets from the FOM's own RU. 0 = none.
+  int augment = 0;
+  double augment_stretch = 0.3;
   int checkpoint_every = 50;       ///< write MODEL.checkpoint every this many iterations (0 = never)
   std::string spec_text;           ///< the spec file as written
 };
