@@ -13,34 +13,20 @@
 #include <sstream>
 #include <string>
 
+#include "../../support/cli_run.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& arguments) {
-  const std::string command = std::string(HEARTEMU_EXE) + " " + arguments + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
+int run(const std::string& arguments) { return heartemu::test_support::run_heartemu(arguments); }
+std::string read(const fs::path& p) { return heartemu::test_support::read_file(p); }
 /// Runs the CLI with stdout into `file`; returns the exit status.
 int run_into(const std::string& arguments, const fs::path& file) {
-  const std::string command = std::string(HEARTEMU_EXE) + " " + arguments + " > " + file.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return heartemu::test_support::run_heartemu(arguments, file.string());
 }
-
 double json_number(const std::string& json, const std::string& key) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"" + key + R"("\s*:\s*([-+0-9.eE]+))"))) return -1.0;
-  return std::stod(m[1]);
+  return heartemu::test_support::json_number_after(json, "\"" + key + "\"");
 }
 
 const std::string kSource = HEARTEMU_SOURCE_DIR;

@@ -10,16 +10,13 @@
 #include <sstream>
 #include <string>
 
+#include "../../support/cli_run.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return heartemu::test_support::read_file(p); }
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;

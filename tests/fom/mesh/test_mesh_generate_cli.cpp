@@ -10,28 +10,15 @@
 #include <sstream>
 #include <string>
 
+#include "../../support/cli_run.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& arguments) {
-  const std::string command = std::string(HEARTEMU_EXE) + " " + arguments + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-double json_number(const std::string& json, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex(pattern + R"(\s*:\s*([-+0-9.eE]+))"))) return -1.0;
-  return std::stod(m[1]);
-}
+int run(const std::string& arguments) { return heartemu::test_support::run_heartemu(arguments); }
+std::string read(const fs::path& p) { return heartemu::test_support::read_file(p); }
+using heartemu::test_support::json_number_after;
 
 const std::string kCases = std::string(HEARTEMU_SOURCE_DIR) + "/cases/mesh/";
 
@@ -45,10 +32,10 @@ TEST(MeshGenerateCli, LandLvWritesMeshInfoAndFields) {
                         "case.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string info = read(out / "mesh_info.json");
-  EXPECT_GT(json_number(info, "\"n_cells\""), 10000);
-  EXPECT_NEAR(json_number(info, R"("cavity_volume_mL": \{"LV")"), 2.49213, 0.01 * 2.49213);
-  EXPECT_NEAR(json_number(info, R"("region_volume_mL": \{"LV")"), 3.23473, 0.01 * 3.23473);
-  EXPECT_GT(json_number(info, "\"min_dihedral_angle_deg\""), 5.0);
+  EXPECT_GT(json_number_after(info, "\"n_cells\""), 10000);
+  EXPECT_NEAR(json_number_after(info, R"("cavity_volume_mL": \{"LV")"), 2.49213, 0.01 * 2.49213);
+  EXPECT_NEAR(json_number_after(info, R"("region_volume_mL": \{"LV")"), 3.23473, 0.01 * 3.23473);
+  EXPECT_GT(json_number_after(info, "\"min_dihedral_angle_deg\""), 5.0);
   EXPECT_NE(read(out / "mesh.xdmf").find("Name=\"fiber\" AttributeType=\"Vector\""), std::string::npos);
 }
 
@@ -56,11 +43,11 @@ TEST(MeshGenerateCli, SlabAndBiventricleCases) {
   const fs::path out = fs::path(HEARTEMU_BINARY_DIR) / "test_output" / "cli_slab";
   ASSERT_EQ(run("mesh generate " + kCases + "niederer_slab.toml --out " + out.string()), 0);
   const std::string info = read(out / "mesh_info.json");
-  EXPECT_NEAR(json_number(info, R"("region_volume_mL": \{"slab")"), 0.42, 1e-12);  // 20 × 7 × 3 mm³
-  EXPECT_EQ(json_number(info, "\"n_cells\""), 6 * 40 * 14 * 6);
+  EXPECT_NEAR(json_number_after(info, R"("region_volume_mL": \{"slab")"), 0.42, 1e-12);  // 20 × 7 × 3 mm³
+  EXPECT_EQ(json_number_after(info, "\"n_cells\""), 6 * 40 * 14 * 6);
   const fs::path biv = fs::path(HEARTEMU_BINARY_DIR) / "test_output" / "cli_biv";
   ASSERT_EQ(run("mesh generate " + kCases + "biventricle.toml --set mesh.h=2 --out " + biv.string()), 0);
-  EXPECT_GT(json_number(read(biv / "mesh_info.json"), R"("RV")"), 0.0);
+  EXPECT_GT(json_number_after(read(biv / "mesh_info.json"), R"("RV")"), 0.0);
 }
 
 TEST(MeshGenerateCli, InputErrorsExitTwo) {
