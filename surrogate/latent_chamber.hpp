@@ -40,10 +40,14 @@ struct ChamberQuery {
 
 /// c̄(t) = mean_i [Ca2+]_i(t − t_i) over the segments [µM].
 double mean_calcium(const ChamberQuery& q, double t);
-/// min(d/d_s, 1.5), d = c̄ / K_d(SL0 λ): the normalized calcium drive of the RU, bounded half again
-/// above the training set's largest value (no extrapolation beyond).
+/// d = c̄ / K_d(SL0 λ), the calcium drive of the RU [-].
+inline double raw_calcium_drive(const ChamberQuery& q, double c_mean, double lambda) {
+  return c_mean / cell::rdq20_calcium_dissociation(q.rdq20.SL0 * lambda, q.rdq20);
+}
+/// min(d/d_s, 1.5): the normalized calcium drive, bounded half again above the training set's
+/// largest value d_s (no extrapolation beyond).
 inline double calcium_drive(const ChamberNet& net, const ChamberQuery& q, double c_mean, double lambda) {
-  return std::min(c_mean / cell::rdq20_calcium_dissociation(q.rdq20.SL0 * lambda, q.rdq20) / net.drive_scale, 1.5);
+  return std::min(raw_calcium_drive(q, c_mean, lambda) / net.drive_scale, 1.5);
 }
 /// Fills u[latent ..] (d, then the known inputs x) at time t and fibre stretch λ.
 void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u);

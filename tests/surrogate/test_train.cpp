@@ -65,7 +65,7 @@ TEST(Train, BuildsNormalizedTrajectories) {
   EXPECT_DOUBLE_EQ(tmax, lv.permissivity_scale);  // the target is P itself
   EXPECT_GT(lv.permissivity_scale, 0.05);  // peak raw permissivity of the LV segments
   EXPECT_LE(lv.permissivity_scale, 1.0);
-  EXPECT_GT(lv.drive_scale, 1.0);  // peak c̄/K_d: the TTP06 peak (~0.8 µM) over K_d (~0.3 µM)
+  EXPECT_GT(lv.drive_scale, 1.5);  // peak c̄/K_d: the TTP06 peak (~0.8 µM) over K_d (~0.3 µM), not the 1.5 cap
   const auto* koff = set.model.input("lumped.rdq20.Koff");
   ASSERT_NE(koff, nullptr);
   EXPECT_EQ(koff->unit, "1/s");

@@ -287,9 +287,8 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
         lambda[s][k] = lumped::fibre_stretch(interpolate(ser.column("t"), ser.column("V_" + X), tk), cases[s].walls[c].geometry);
         P[s][k] = interpolate(ser.column("t"), ser.column("P_" + X), tk);
         scale = std::max(scale, std::abs(P[s][k]));
-        net.drive_scale = 1.0;
-        d_max = std::max(d_max, surrogate::calcium_drive(net, cases[s].queries[c], surrogate::mean_calcium(cases[s].queries[c], tk),
-                                                         lambda[s][k]));
+        d_max = std::max(d_max, surrogate::raw_calcium_drive(cases[s].queries[c], surrogate::mean_calcium(cases[s].queries[c], tk),
+                                                             lambda[s][k]));
       }
     }
     net.permissivity_scale = scale > 0 ? scale : 1.0;
