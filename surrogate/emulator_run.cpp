@@ -50,10 +50,7 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   r.T_HB = p.T_HB;
   const double dt = model_.dt;
   const int steps = static_cast<int>(std::lround(p.T_HB / dt));
-  if (std::abs(steps * dt - p.T_HB) > 1e-9 * p.T_HB) {
-    throw InputError("circulation.T_HB = " + format_number(p.T_HB) + " s is not a multiple of the emulator step " +
-                     format_number(dt) + " s");
-  }
+  // (T_HB is a multiple of dt: emulated_case checks it.)
   const std::size_t nc = model_.chambers.size();
   std::map<std::string, std::shared_ptr<const circulation::ChamberModel>> models;
   std::vector<std::shared_ptr<const EmulatedChamber>> chambers;
@@ -66,8 +63,8 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   std::vector<int> v_index(nc);
   for (std::size_t c = 0; c < nc; ++c) v_index[c] = network.state_index("V_" + model_.chambers[c].name);
 
-  // Exogenous inputs that repeat every beat (phase harmonics, activation features, calcium, θ̂):
-  // tabulated once per step; u[latent] (ℓ) is filled at run time.
+  // What repeats every beat, tabulated once per step: the known inputs (phase harmonics, activation
+  // features, θ̂) and the mean calcium c̄; the drive u[latent] = c̄/K_d(λ) is formed at run time.
   std::vector<std::vector<double>> u(nc);
   std::vector<std::vector<double>> table(nc);
   std::vector<std::vector<double>> z(nc), dz(nc), calcium(nc);
@@ -78,7 +75,7 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     table[c].assign(static_cast<std::size_t>(steps) * n_in, 0.0);
     calcium[c].resize(steps);
     for (int n = 0; n < steps; ++n) {
-      chamber_inputs(net, ec.queries[c], n * dt, p.T_HB, 1.0, &table[c][n * n_in]);
+      known_inputs(net, ec.queries[c], n * dt, p.T_HB, &table[c][n * n_in + net.latent + 1]);
       calcium[c][n] = mean_calcium(ec.queries[c], n * dt);
     }
     z[c].assign(net.latent, 0.0);

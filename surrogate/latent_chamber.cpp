@@ -12,9 +12,12 @@ double mean_calcium(const ChamberQuery& q, double t) {
 }
 
 void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u) {
+  u[net.latent] = calcium_drive(net, q, mean_calcium(q, t), lambda);
+  known_inputs(net, q, t, T_HB, u + net.latent + 1);
+}
+
+void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double* x) {
   constexpr double two_pi = 6.283185307179586476925;
-  double* x = u + net.latent;
-  *x++ = calcium_drive(net, q, mean_calcium(q, t), lambda);
   const double phase = circulation::periodic_time(t - q.activation_time, T_HB) / T_HB;
   for (int k = 1; k <= net.harmonics; ++k) {
     *x++ = std::sin(two_pi * k * phase);

@@ -49,6 +49,8 @@ inline double raw_calcium_drive(const ChamberQuery& q, double c_mean, double lam
 inline double calcium_drive(const ChamberNet& net, const ChamberQuery& q, double c_mean, double lambda) {
   return std::min(raw_calcium_drive(q, c_mean, lambda) / net.drive_scale, 1.5);
 }
+/// Fills x (known_size() entries: harmonics, activation features, θ̂) at time t.
+void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double* x);
 /// Fills u[latent ..] (d, then the known inputs x) at time t and fibre stretch λ.
 void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u);
 /// The gated update of z (latent entries) over dt from the network output out (2·latent entries).

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "core/errors.hpp"
 #include "core/small_lu.hpp"
 
 namespace heartemu::lumped {
@@ -60,6 +62,25 @@ bool RuImplicit::solve(double* x, const double* history, double h, double a0, do
     valid_ = false;
   }
   return false;
+}
+
+RuSegmentStepper::RuSegmentStepper(const cell::Rdq20Parameters& p, double calcium, double SL)
+    : solver_(cell::make_rdq20_kinetics(p)), x_(cell::rdq20_steady_state(calcium, SL, 0.0, p)) {}
+
+void RuSegmentStepper::step(double dt, double binding_rate) {
+  // a0 x+ − (b1 x + b2 x−) = dt f(x+): BDF2 (a0 = 3/2, 2 x − x−/2), implicit Euler on the first step.
+  double history[cell::kRdq20NumRuStates];
+  double a0 = 1.0;
+  for (std::size_t j = 0; j < cell::kRdq20NumRuStates; ++j) history[j] = x_[j];
+  if (has_previous_) {
+    for (std::size_t j = 0; j < cell::kRdq20NumRuStates; ++j) history[j] = 2.0 * x_[j] - 0.5 * previous_[j];
+    a0 = 1.5;
+  }
+  previous_ = x_;
+  has_previous_ = true;
+  if (!solver_.solve(x_.data(), history, dt, a0, binding_rate)) {
+    throw SolverError("regulatory units: Newton did not converge in a step of " + std::to_string(dt) + " s");
+  }
 }
 
 }  // namespace heartemu::lumped

@@ -44,4 +44,24 @@ class RuImplicit {
   mutable long rhs_evaluations_ = 0, jacobians_ = 0;
 };
 
+/// One wall segment's RU on their own, stepped by BDF2 (implicit Euler on the first step) at a fixed
+/// step from a prescribed binding rate: the FOM's RU outside the partitioned scheme (the emulator's
+/// training augmentation, training/train/ru_response.hpp, and its oracle test).
+class RuSegmentStepper {
+ public:
+  /// Starts at the RDQ20 steady state at (calcium [µM], SL [µm]), isometric.
+  RuSegmentStepper(const cell::Rdq20Parameters& p, double calcium, double SL);
+  /// One step of dt [s] with the Ca-binding rate k_on(SL) [Ca] [1/s] at the step's end. SolverError
+  /// when Newton does not converge.
+  void step(double dt, double binding_rate);
+  /// Raw permissivity P [-].
+  double permissivity() const { return cell::rdq20_raw_permissivity(x_); }
+
+ private:
+  RuImplicit solver_;
+  cell::Rdq20State x_{};
+  cell::Rdq20State previous_{};
+  bool has_previous_ = false;
+};
+
 }  // namespace heartemu::lumped

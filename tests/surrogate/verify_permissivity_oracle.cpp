@@ -21,61 +21,36 @@ using namespace heartemu;
 
 namespace {
 
-/// The FOM's RU of every segment of every chamber, stepped by implicit Euler at dt.
+/// The FOM's RU of every segment of every chamber (lumped::RuSegmentStepper, BDF2 at dt), stepped
+/// online from the live stretch.
 struct RuOracle {
-  struct Segment {
-    std::array<double, 16> x{}, previous{};
-    bool has_previous = false;
-    std::unique_ptr<lumped::RuImplicit> solver;
-  };
   struct Chamber {
     cell::Rdq20Parameters p;
     std::shared_ptr<const lumped::PeriodicCalcium> calcium;
     std::vector<double> times;
-    std::vector<Segment> segments;
+    std::vector<lumped::RuSegmentStepper> segments;
   };
   std::vector<Chamber> chambers;
   double dt = 1e-3;
   RuOracle(const surrogate::EmulatedCase& ec, double dt_) : dt(dt_) {
     for (std::size_t c = 0; c < ec.walls.size(); ++c) {
-      Chamber ch{ec.walls[c].rdq20, ec.queries[c].calcium, ec.queries[c].segment_times, {}};
-      for (std::size_t i = 0; i < ch.times.size(); ++i) {
-        Segment s;
-        s.solver = std::make_unique<lumped::RuImplicit>(cell::make_rdq20_kinetics(ch.p));
-        ch.segments.push_back(std::move(s));
-      }
-      chambers.push_back(std::move(ch));
+      chambers.push_back({ec.walls[c].rdq20, ec.queries[c].calcium, ec.queries[c].segment_times, {}});
     }
   }
   double operator()(std::size_t c, double t, double lambda) {
     Chamber& ch = chambers[c];
     const double SL = ch.p.SL0 * lambda;
     double P = 0.0;
-    for (std::size_t i = 0; i < ch.segments.size(); ++i) {
-      auto& s = ch.segments[i];
+    for (std::size_t i = 0; i < ch.times.size(); ++i) {
       const double ca = (*ch.calcium)(t - ch.times[i]);
       if (t == 0.0) {
-        const cell::Rdq20State x = cell::rdq20_steady_state(ca, SL, 0.0, ch.p);
-        std::copy(x.begin(), x.begin() + 16, s.x.begin());
+        ch.segments.emplace_back(ch.p, ca, SL);
       } else {
-        // BDF2 (implicit Euler on the first step): a0 x+ − (b1 x + b2 x−) = h f(x+).
-        std::array<double, 16> history = s.x;
-        double a0 = 1.0;
-        if (s.has_previous) {
-          for (int k = 0; k < 16; ++k) history[k] = 2.0 * s.x[k] - 0.5 * s.previous[k];
-          a0 = 1.5;
-        }
-        s.previous = s.x;
-        s.has_previous = true;
-        EXPECT_TRUE(s.solver->solve(s.x.data(), history.data(), dt, a0, cell::rdq20_calcium_binding_rate(SL, ch.p) * ca));
+        ch.segments[i].step(dt, cell::rdq20_calcium_binding_rate(SL, ch.p) * ca);
       }
-      for (int a = 0; a < 2; ++a) {
-        for (int r = 0; r < 2; ++r) {
-          for (int B = 0; B < 2; ++B) P += s.x[cell::rdq20_index::ru(a, 1, r, B)];
-        }
-      }
+      P += ch.segments[i].permissivity();
     }
-    return P / static_cast<double>(ch.segments.size());
+    return P / static_cast<double>(ch.times.size());
   }
 };
 
