@@ -5,6 +5,10 @@ file(GLOB HEARTEMU_SURROGATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 heartemu_add_library(heartemu_surrogate SOURCES ${HEARTEMU_SURROGATE_SOURCES}
   LINKS heartemu_lumped heartemu_circulation heartemu_training heartemu::toml)
 target_link_libraries(heartemu_surrogate PRIVATE heartemu::torch)
+# The per-step network kernels: -ffast-math lets glibc's libmvec supply SIMD tanh/exp (simd_math.cpp).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(simd_math.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
+endif()
 
 # heartemu_train: `heartemu train` (training/train/): datasets -> trajectories -> libtorch fit.
 # Kept apart from heartemu_training so that the ensemble tools do not link libtorch.

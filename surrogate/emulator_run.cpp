@@ -12,6 +12,7 @@
 #include "fom/circulation/circulation_parameters.hpp"
 #include "fom/circulation/time_integration.hpp"
 #include "fom/lumped/lumped_driver.hpp"
+#include "surrogate/emulator_loop.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "surrogate/latent_chamber.hpp"
 
@@ -98,10 +99,7 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     for (auto& zc : z) {
       for (double& v : zc) v = options.initial_state[k++];
     }
-    for (std::size_t c = 0; c < nc; ++c) {
-      const ChamberNet& net = model_.chambers[c];
-      chambers[c]->set_permissivity(permissivity_readout(z[c].data()));
-    }
+    for (std::size_t c = 0; c < nc; ++c) chambers[c]->set_permissivity(permissivity_readout(z[c].data()));
   }
   auto full_state = [&]() {
     std::vector<double> s = y;
@@ -112,6 +110,16 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   // 1e-8 relative: two orders below the BDF2 truncation error at 1 ms (the oracle's 0.15 %), and
   // about one Newton iteration per step fewer than the default 1e-10.
   stepper.set_newton_tolerance(1e-8);
+  std::unique_ptr<EmulatorLoopStepper> loop;
+  {
+    std::vector<std::string> names;
+    for (const auto& c : model_.chambers) names.push_back(c.name);
+    if (!options.generic_stepper && EmulatorLoopStepper::unsupported_reason(network.description(), names).empty()) {
+      loop = std::make_unique<EmulatorLoopStepper>(network, p, names, ec.walls);
+      loop->set_newton_tolerance(1e-8);
+    }
+  }
+  std::vector<double> y_before;
   const int max_beats = options.max_beats > 0 ? options.max_beats : p.max_beats;
   const auto beats_start = std::chrono::steady_clock::now();
   std::vector<double> start = full_state();
@@ -130,11 +138,18 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
         rates_[c]->evaluate(u[c].data(), dz[c].data());
         gated_update(net, dz[c].data(), dt, z[c].data());
       }
-      chambers[c]->set_permissivity(options.prescribed_permissivity
-                                        ? options.prescribed_permissivity(c, t + dt, lambda)
-                                        : permissivity_readout(z[c].data()));
+      const double P = options.prescribed_permissivity ? options.prescribed_permissivity(c, t + dt, lambda)
+                                                       : permissivity_readout(z[c].data());
+      chambers[c]->set_permissivity(P);
+      if (loop) loop->set_permissivity(c, P);
     }
-    stepper.step(t, dt, y);
+    if (!loop) {
+      stepper.step(t, dt, y);
+    } else if (y_before = y; !loop->step(dt, y)) {
+      stepper.reset();  // implicit Euler, substepped as needed
+      stepper.step(t, dt, y);
+      loop->accept_external_step(y_before, dt);
+    }
   };
   auto check_finite = [&](int beat) {
     for (double v : y) {
@@ -212,7 +227,8 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   r.final_state = full_state();
   r.steps = static_cast<long>(beat) * steps;
   r.rhs_evaluations = stepper.rhs_evaluations();
-  r.newton_iterations = stepper.newton_iterations();
+  r.newton_iterations = stepper.newton_iterations() + (loop ? loop->newton_iterations() : 0);
+  r.dedicated_stepper = loop != nullptr;
   const auto end = std::chrono::steady_clock::now();
   r.wall_seconds = std::chrono::duration<double>(end - wall_start).count();
   r.seconds_per_beat = std::chrono::duration<double>(end - beats_start).count() / std::max(1, r.beats);

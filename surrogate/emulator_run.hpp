@@ -7,8 +7,10 @@
 ///   1. every chamber's latent state advances explicitly, z_{n+1} = z_n + (dt/τ) N(z_n, u_n), with
 ///      u_n from V_n (exactly the update the network was trained with), giving P̄_{n+1};
 ///   2. the circulation and the chambers' crossbridge moments (μ0, μ1) advance together by one
-///      implicit Euler step (circulation::FixedStepper), the chamber pressures being
-///      wall_pressure(V, a_XB μ1 f_SO) and the moments driven by P̄_{n+1} and v = −dλ_f/dt.
+///      BDF2 step (implicit Euler after a restart), the chamber pressures being
+///      wall_pressure(V, a_XB μ1 f_SO) and the moments driven by P̄_{n+1} and v = −dλ_f/dt; solved
+///      by EmulatorLoopStepper (emulator_loop.hpp: moments eliminated, exact Jacobian) where the
+///      network qualifies, by circulation::FixedStepper otherwise (and for a step that fails there).
 /// Beats run until the relative change of the state (circulation and latent) between beat starts
 /// is below circulation.cycle_tolerance (as the FOM), then one more beat is recorded.
 
@@ -47,6 +49,7 @@ struct QueryResult {
   std::vector<std::string> warnings;           ///< e.g. an input outside its training range
   std::vector<double> final_state;             ///< circulation states, then every chamber's z
   long steps = 0, rhs_evaluations = 0, newton_iterations = 0;  ///< of the circulation's implicit solves
+  bool dedicated_stepper = false;  ///< EmulatorLoopStepper took the steps (see QueryOptions::generic_stepper)
 };
 
 struct QueryOptions {
@@ -59,6 +62,9 @@ struct QueryOptions {
   /// the fibre stretch λ of the step's start, from this function instead of the network (called once
   /// per chamber and step, in time order; e.g. the FOM's own RU integrated alongside). Empty = the network.
   std::function<double(std::size_t c, double t, double lambda)> prescribed_permissivity;
+  /// Verification only: step with the generic circulation::FixedStepper even where the dedicated
+  /// EmulatorLoopStepper (emulator_loop.hpp) applies.
+  bool generic_stepper = false;
 };
 
 /// A loaded emulator, ready to answer queries (thread-compatible: one query at a time per object).

@@ -32,16 +32,6 @@ void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double
   for (double th : q.theta_normalized) *x++ = th;
 }
 
-void gated_update(const ChamberNet& net, const double* out, double dt, double* z) {
-  const int m = net.latent;
-  for (int i = 0; i < m; ++i) {
-    const double a = 1.0 / (1.0 + std::exp(-out[i]));
-    const double o = out[m + i];
-    const double k = (o > 30.0 ? o : std::log1p(std::exp(o))) / net.time_scale;  // softplus
-    z[i] += -std::expm1(-k * dt) * (a - z[i]);
-  }
-}
-
 EigenLatentRate::EigenLatentRate(const ChamberNet& net) {
   for (const auto& L : net.layers) {
     W_.push_back(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(L.W.data(), L.rows, L.cols));
@@ -56,7 +46,7 @@ void EigenLatentRate::evaluate(const double* u, double* dz) const {
   h_[0].noalias() = W_[0] * x;
   h_[0] += b_[0];
   for (std::size_t l = 1; l < n; ++l) {
-    h_[l - 1] = h_[l - 1].array().tanh();
+    tanh_in_place(h_[l - 1].data(), static_cast<int>(h_[l - 1].size()));
     h_[l].noalias() = W_[l] * h_[l - 1];
     h_[l] += b_[l];
   }

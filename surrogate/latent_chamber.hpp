@@ -53,8 +53,11 @@ inline double calcium_drive(const ChamberNet& net, const ChamberQuery& q, double
 void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double* x);
 /// Fills u[latent ..] (d, then the known inputs x) at time t and fibre stretch λ.
 void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u);
-/// The gated update of z (latent entries) over dt from the network output out (2·latent entries).
+/// The gated update of z (latent entries) over dt from the network output out (2·latent entries)
+/// (simd_math.cpp).
 void gated_update(const ChamberNet& net, const double* out, double dt, double* z);
+/// x_i = tanh(x_i), i < n, in SIMD (simd_math.cpp).
+void tanh_in_place(double* x, int n);
 /// P̄ = z_0.
 inline double permissivity_readout(const double* z) { return z[0]; }
 /// Cavity pressure [mmHg] at volume V [mL] with active tension T_a [kPa].

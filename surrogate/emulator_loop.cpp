@@ -1,0 +1,288 @@
+#include "surrogate/emulator_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/small_lu.hpp"
+
+namespace heartemu::surrogate {
+
+namespace {
+
+constexpr bool kFullNewton = true;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLn10 = 2.30258509299404568402;
+
+/// Valve resistance R(dp) and dR/d(dp) (circulation::valve_resistance, differentiated).
+void valve_resistance_derivative(circulation::ValveLaw law, double log_min, double log_max, double dp, double& R,
+                                 double& dR) {
+  if (law == circulation::ValveLaw::ideal) {
+    R = std::pow(10.0, dp >= 0.0 ? log_min : log_max);
+    dR = 0.0;
+    return;
+  }
+  const double s = 100.0 * kPi * dp;
+  const double h = 0.5 - std::atan(s) / kPi;  // H(−dp)
+  R = std::exp(kLn10 * (log_min + (log_max - log_min) * h));
+  dR = R * kLn10 * (log_max - log_min) * (-100.0 / (1.0 + s * s));
+}
+
+}  // namespace
+
+ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, double V, double P, double g, double h_V,
+                                                      double h_mu0, double h_mu1) {
+  const auto& geo = w.geometry;
+  const auto& rdq = w.rdq20;
+  // Effective cavity volume (one_fibre.hpp) and its first two derivatives in V.
+  const double ve = lumped::safe_cavity_volume(V);
+  const bool soft = V < lumped::kSoftCavityVolume;
+  const double s = soft ? ve / lumped::kSoftCavityVolume : 1.0;   // dve/dV
+  const double ds = soft ? s / lumped::kSoftCavityVolume : 0.0;   // d²ve/dV²
+  const double lambda = lumped::fibre_stretch(V, geo);
+  const double K = 1.0 / (geo.V_wall + 3.0 * geo.V_cav0);
+  const double a = s * K / (lambda * lambda);                      // dλ/dV
+  const double da = K * (ds / (lambda * lambda) - 2.0 * s * a / (lambda * lambda * lambda));
+  // Shortening velocity from the discrete volume rate of the step.
+  const double Vdot = (V - h_V) / g;
+  const double v = -a * Vdot;
+  const double dv = -(da * Vdot + a / g);
+  double r = rdq.r0, dr = 0.0;
+  if (w.lengthening_detachment) {
+    r += rdq.alpha * std::abs(v);
+    dr = rdq.alpha * (v >= 0.0 ? dv : -dv);
+  } else if (v > 0.0) {
+    r += rdq.alpha * v;
+    dr = rdq.alpha * dv;
+  }
+  const double D = 1.0 + g * r;
+  const double mu0 = (g * P * rdq.mu0_fP + h_mu0) / D;
+  const double dmu0 = -mu0 * g * dr / D;
+  const double mu1 = (g * (P * rdq.mu1_fP - v * mu0) + h_mu1) / D;
+  const double dmu1 = (-g * (dv * mu0 + v * dmu0) - mu1 * g * dr) / D;
+  const double SL = rdq.SL0 * lambda;
+  const double f = cell::rdq20_single_overlap(SL, rdq);
+  const double df = cell::rdq20_single_overlap_derivative(SL, rdq) * rdq.SL0 * a;
+  const double Ta = rdq.a_XB * mu1 * f;
+  const double dTa = rdq.a_XB * (dmu1 * f + mu1 * df);
+  const double sigma = lumped::passive_fibre_stress(lambda, w.passive) + Ta;
+  const double dsigma = lumped::passive_fibre_stress_derivative(lambda, w.passive) * a + dTa;
+  const double G = std::log1p(geo.V_wall / ve) / 3.0;
+  const double dG = -geo.V_wall * s / (3.0 * ve * (ve + geo.V_wall));
+  ChamberPressureDerivative out;
+  out.p = lumped::kMmHgPerKPa * sigma * G;
+  out.dpdV = lumped::kMmHgPerKPa * (dsigma * G + sigma * dG);
+  out.mu0 = mu0;
+  out.mu1 = mu1;
+  return out;
+}
+
+std::string EmulatorLoopStepper::unsupported_reason(const circulation::NetworkDescription& description,
+                                                    const std::vector<std::string>& emulated_chambers) {
+  for (const auto& node : description.nodes) {
+    if (node.kind == circulation::NodeKind::interface) return "node " + node.name + " is a 3D interface";
+    if (node.kind == circulation::NodeKind::chamber &&
+        std::find(emulated_chambers.begin(), emulated_chambers.end(), node.name) == emulated_chambers.end()) {
+      return "chamber " + node.name + " is not emulated";
+    }
+  }
+  for (const auto& b : description.branches) {
+    if (b.kind == circulation::BranchKind::prescribed) return "branch " + b.name + " is prescribed";
+  }
+  return "";
+}
+
+EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
+                                         const circulation::CirculationParameters& p,
+                                         const std::vector<std::string>& chambers,
+                                         const std::vector<ChamberWall>& walls)
+    : valve_law_(p.valve_law == "ideal" ? circulation::ValveLaw::ideal : circulation::ValveLaw::smooth) {
+  const auto& d = network.description();
+  const std::string why = unsupported_reason(d, chambers);
+  if (!why.empty()) throw std::invalid_argument("EmulatorLoopStepper: " + why);
+  std::vector<int> x_of_y(network.n_states(), -1);
+  auto unknown = [&](const std::string& state) {
+    const int i = network.state_index(state);
+    if (i < 0) throw std::logic_error("EmulatorLoopStepper: no state " + state);
+    x_of_y[i] = static_cast<int>(unknowns_.size());
+    unknowns_.push_back(i);
+    return x_of_y[i];
+  };
+  nodes_.resize(d.nodes.size());
+  slot_.assign(chambers.size(), -1);
+  for (std::size_t i = 0; i < d.nodes.size(); ++i) {
+    Node& n = nodes_[i];
+    n.kind = d.nodes[i].kind;
+    if (n.kind == circulation::NodeKind::chamber) {
+      const auto it = std::find(chambers.begin(), chambers.end(), d.nodes[i].name);
+      Chamber c;
+      c.wall = walls[static_cast<std::size_t>(it - chambers.begin())];
+      c.node = static_cast<int>(i);
+      n.state = unknown("V_" + d.nodes[i].name);
+      c.V = unknowns_.back();  // index into y
+      c.mu0 = network.state_index(d.nodes[i].name + ".mu0");
+      c.mu1 = network.state_index(d.nodes[i].name + ".mu1");
+      if (c.mu0 < 0 || c.mu1 < 0) throw std::logic_error("EmulatorLoopStepper: chamber " + d.nodes[i].name + " has no moments");
+      n.chamber = static_cast<int>(chambers_.size());
+      slot_[static_cast<std::size_t>(it - chambers.begin())] = n.chamber;
+      chambers_.push_back(c);
+    } else {
+      n.state = unknown("p_" + d.nodes[i].name);
+      n.C = p.nodes[i].C;
+      n.R_upstream = p.nodes[i].R_upstream;
+    }
+  }
+  for (std::size_t b = 0; b < d.branches.size(); ++b) {
+    Branch br;
+    br.kind = d.branches[b].kind;
+    br.from = network.node_index(d.branches[b].from);
+    br.to = network.node_index(d.branches[b].to);
+    br.R = p.branches[b].R;
+    br.L = p.branches[b].L;
+    br.R_series = nodes_[br.to].kind == circulation::NodeKind::compliance ? nodes_[br.to].R_upstream : 0.0;
+    br.log_R_min = std::log10(p.branches[b].valve.R_min);
+    br.log_R_max = std::log10(p.branches[b].valve.R_max);
+    if (br.L > 0.0) br.state = unknown("Q_" + d.branches[b].name);
+    branches_.push_back(br);
+  }
+  for (std::size_t c = 0; c < chambers.size(); ++c) {
+    if (slot_[c] < 0) throw std::invalid_argument("EmulatorLoopStepper: chamber " + chambers[c] + " is not in the network");
+  }
+  const std::size_t n = unknowns_.size();
+  x_.resize(n);
+  F_.resize(n);
+  J_.resize(n * n);
+  pivots_.resize(n);
+  pressure_.resize(nodes_.size());
+  dpdx_.resize(nodes_.size());
+}
+
+void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const double* h_full, bool jacobian) {
+  const std::size_t n = unknowns_.size();
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& node = nodes_[i];
+    if (node.chamber >= 0) {
+      const Chamber& c = chambers_[node.chamber];
+      const ChamberPressureDerivative pc =
+          eliminated_chamber_pressure(c.wall, x[node.state], c.P, g, h_full[unknowns_[node.state]], h_full[c.mu0], h_full[c.mu1]);
+      pressure_[i] = pc.p;
+      dpdx_[i] = pc.dpdV;
+    } else {
+      pressure_[i] = x[node.state];
+      dpdx_[i] = 1.0;
+    }
+  }
+  // f into F_, ∂f/∂x into J_.
+  std::fill(F_.begin(), F_.end(), 0.0);
+  if (jacobian) std::fill(J_.begin(), J_.end(), 0.0);
+  for (const Branch& br : branches_) {
+    const double dp = pressure_[br.from] - pressure_[br.to];
+    double Rt = br.R + br.R_series, dR = 0.0;
+    if (br.kind == circulation::BranchKind::valve) {
+      double Rv;
+      valve_resistance_derivative(valve_law_, br.log_R_min, br.log_R_max, dp, Rv, dR);
+      Rt = Rv + br.R_series;
+    }
+    const int sf = nodes_[br.from].state, st = nodes_[br.to].state;
+    double Q, dQ_ddp = 0.0;
+    if (br.state >= 0) {
+      Q = x[br.state];
+      const double k = (1.0 - dR * Q) / br.L;  // ∂f_Q/∂dp
+      F_[br.state] = (dp - Rt * Q) / br.L;
+      if (jacobian) {
+        J_[br.state * n + sf] += k * dpdx_[br.from];
+        J_[br.state * n + st] -= k * dpdx_[br.to];
+        J_[br.state * n + br.state] -= Rt / br.L;
+      }
+    } else {
+      Q = dp / Rt;
+      dQ_ddp = 1.0 / Rt - dp * dR / (Rt * Rt);
+    }
+    // Outflow of `from`, inflow of `to` (compliances divide by C).
+    const double w_from = nodes_[br.from].chamber >= 0 ? 1.0 : 1.0 / nodes_[br.from].C;
+    const double w_to = nodes_[br.to].chamber >= 0 ? 1.0 : 1.0 / nodes_[br.to].C;
+    F_[sf] -= w_from * Q;
+    F_[st] += w_to * Q;
+    if (!jacobian) continue;
+    if (br.state >= 0) {
+      J_[sf * n + br.state] -= w_from;
+      J_[st * n + br.state] += w_to;
+    } else {
+      const double a = dQ_ddp * dpdx_[br.from], b = -dQ_ddp * dpdx_[br.to];
+      J_[sf * n + sf] -= w_from * a;
+      J_[sf * n + st] -= w_from * b;
+      J_[st * n + sf] += w_to * a;
+      J_[st * n + st] += w_to * b;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) F_[i] = x[i] - h_full[unknowns_[i]] - g * F_[i];
+  if (!jacobian) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) J_[i * n + j] = (i == j ? 1.0 : 0.0) - g * J_[i * n + j];
+  }
+}
+
+bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
+  const std::size_t n = unknowns_.size();
+  const bool bdf2 = has_previous_ && previous_dt_ == dt;
+  const double g = (bdf2 ? 2.0 / 3.0 : 1.0) * dt;
+  history_.resize(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) history_[i] = bdf2 ? (4.0 * y[i] - previous_[i]) / 3.0 : y[i];
+  for (std::size_t k = 0; k < n; ++k) {
+    const int i = unknowns_[k];
+    x_[k] = bdf2 ? 2.0 * y[i] - previous_[i] : y[i];  // predictor: linear extrapolation
+  }
+  // Newton with the factorised matrix of earlier steps kept while it converges fast (ρ < 0.25),
+  // refreshed at the current iterate otherwise; stop when the update, or its estimated remainder
+  // ρ/(1 − ρ)·|δ| (the linear-convergence bound used by CVODE), is below the tolerance.
+  if (matrix_g_ != g) matrix_valid_ = false;
+  bool converged = false;
+  double previous_update = 0.0;
+  for (int iteration = 0; iteration < 12 && !converged; ++iteration) {
+    const bool refresh = !matrix_valid_;
+    residual_and_jacobian(x_.data(), g, history_.data(), refresh);
+    ++newton_iterations_;
+    if (refresh) {
+      ++factorizations_;
+      matrix_valid_ = small_lu_factor(J_.data(), pivots_.data(), n);
+      matrix_g_ = g;
+      if (!matrix_valid_) break;
+    }
+    for (double& f : F_) f = -f;
+    small_lu_solve(J_.data(), pivots_.data(), F_.data(), n);
+    double update = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      x_[k] += F_[k];
+      update = std::max(update, std::fabs(F_[k]) / std::max(std::fabs(x_[k]), 1.0));
+    }
+    if (!std::isfinite(update)) break;
+    const double rate = iteration > 0 ? update / previous_update : 1.0;
+    converged = update < tolerance_ || (rate < 0.25 && rate / (1.0 - rate) * update < tolerance_);
+    if (!converged && (kFullNewton || (iteration > 0 && rate >= 0.25))) matrix_valid_ = false;
+    previous_update = update;
+  }
+  if (!converged) {
+    matrix_valid_ = false;
+    ++failed_steps_;
+    return false;
+  }
+  previous_ = y;
+  for (std::size_t k = 0; k < n; ++k) y[unknowns_[k]] = x_[k];
+  for (const Chamber& c : chambers_) {
+    const ChamberPressureDerivative pc = eliminated_chamber_pressure(c.wall, y[c.V], c.P, g, history_[c.V],
+                                                                     history_[c.mu0], history_[c.mu1]);
+    y[c.mu0] = pc.mu0;
+    y[c.mu1] = pc.mu1;
+  }
+  previous_dt_ = dt;
+  has_previous_ = true;
+  return true;
+}
+
+void EmulatorLoopStepper::accept_external_step(const std::vector<double>& y_before, double dt) {
+  previous_ = y_before;
+  previous_dt_ = dt;
+  has_previous_ = true;
+}
+
+}  // namespace heartemu::surrogate

@@ -1,0 +1,104 @@
+#pragma once
+/// @file emulator_loop.hpp
+/// The dedicated time step of an emulator's closed loop (docs/emulators.md §3): the same BDF2 step
+/// as circulation::FixedStepper on the same network (circulation states and every chamber's
+/// crossbridge moments μ0, μ1), solved ~4× cheaper by exploiting the structure:
+///
+///  * the moments are eliminated in closed form. At the BDF2 solution the volume rate of a chamber
+///    equals the discrete derivative V̇ = (V − h_V)/(γ dt) (the V residual is zero), so given the new
+///    volume V the two linear moment equations give
+///      μ0 = (γdt P μ0_fP + h_μ0) / (1 + γdt r),  μ1 = (γdt (P μ1_fP − v μ0) + h_μ1) / (1 + γdt r),
+///    with v = −(dλ_f/dV) V̇ and r = r0 + α|v|, and the chamber pressure becomes a function of V
+///    alone, p_c(V) = wall_pressure(V, a_XB μ1(V) f_SO(SL0 λ_f(V)));
+///  * Newton runs on the circulation states only (12 for the closed loop of Regazzoni 2022), with
+///    the exact Jacobian (analytic derivatives of p_c, of the valve law and of the branch flows),
+///    factorised only when the kept one stops converging fast, from the linear extrapolation
+///    2 yₙ − yₙ₋₁.
+///
+/// The solution is that of FixedStepper (same equations, same Newton tolerance on the circulation
+/// states; the moments are exact given V). Supported: every chamber an EmulatedChamber, compliance
+/// nodes, R-L branches and valves (with or without inertance), no 3D interfaces. `supported()` says
+/// whether a network qualifies; the query falls back to FixedStepper otherwise, and for a step
+/// whose Newton iteration fails here (FixedStepper then substeps).
+
+#include <string>
+#include <vector>
+
+#include "fom/circulation/circulation_parameters.hpp"
+#include "fom/circulation/network.hpp"
+#include "surrogate/latent_chamber.hpp"
+
+namespace heartemu::surrogate {
+
+/// Pressure of an emulated chamber at the new volume V of an implicit step, with the moments
+/// eliminated, and its derivative dp/dV.
+struct ChamberPressureDerivative {
+  double p = 0.0;     ///< [mmHg]
+  double dpdV = 0.0;  ///< [mmHg/mL]
+  double mu0 = 0.0, mu1 = 0.0;
+};
+/// g = γ dt [s]; h_V, h_mu0, h_mu1 the history terms of the step (yₙ for implicit Euler,
+/// (4yₙ − yₙ₋₁)/3 for BDF2); P the permissivity of the step.
+ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, double V, double P, double g, double h_V,
+                                                      double h_mu0, double h_mu1);
+
+class EmulatorLoopStepper {
+ public:
+  /// "" when the network qualifies, else why not.
+  static std::string unsupported_reason(const circulation::NetworkDescription& description,
+                                        const std::vector<std::string>& emulated_chambers);
+  /// walls[c] is the wall of chamber chambers[c]; `network` gives the state order.
+  EmulatorLoopStepper(const circulation::Network& network, const circulation::CirculationParameters& p,
+                      const std::vector<std::string>& chambers, const std::vector<ChamberWall>& walls);
+  /// The permissivity P̄ of chamber chambers[c] (constructor order) for the next step.
+  void set_permissivity(std::size_t c, double P) { chambers_[slot_[c]].P = P; }
+  /// One step of y (the network's full state) over dt: BDF2 after a step of the same dt, implicit
+  /// Euler otherwise. false when Newton does not converge (y unchanged, history kept).
+  bool step(double dt, std::vector<double>& y);
+  /// Tells the stepper that y advanced by another scheme (keeps the BDF2 history consistent).
+  void accept_external_step(const std::vector<double>& y_before, double dt);
+  void reset() { has_previous_ = false; }
+  void set_newton_tolerance(double tolerance) { tolerance_ = tolerance; }
+  long newton_iterations() const { return newton_iterations_; }
+  long failed_steps() const { return failed_steps_; }
+  long factorizations() const { return factorizations_; }
+
+ private:
+  struct Chamber {
+    ChamberWall wall;
+    int node = -1;
+    int V = -1, mu0 = -1, mu1 = -1;  ///< indices into y
+    double P = 0.0;
+  };
+  struct Node {
+    circulation::NodeKind kind;
+    int state = -1;    ///< index into the circulation unknowns x
+    int chamber = -1;  ///< into chambers_
+    double C = 0.0, R_upstream = 0.0;
+  };
+  struct Branch {
+    circulation::BranchKind kind;
+    int from = -1, to = -1;  ///< node indices
+    int state = -1;          ///< into x (inertial branches)
+    double R = 0.0, L = 0.0, R_series = 0.0;
+    double log_R_min = 0.0, log_R_max = 0.0;  ///< valves, log10
+  };
+  /// F(x) = x − h − g f(x), and with `jacobian` J = I − g ∂f/∂x at x (n×n row-major).
+  void residual_and_jacobian(const double* x, double g, const double* h_full, bool jacobian);
+  std::vector<Chamber> chambers_;  ///< in network node order
+  std::vector<int> slot_;          ///< constructor order -> chambers_
+  std::vector<Node> nodes_;
+  std::vector<Branch> branches_;
+  std::vector<int> unknowns_;  ///< x_k = y[unknowns_[k]]
+  circulation::ValveLaw valve_law_;
+  double tolerance_ = 1e-8;
+  bool has_previous_ = false;
+  double previous_dt_ = 0.0;
+  std::vector<double> previous_, history_, x_, F_, J_, pressure_, dpdx_, flow_, dQdp_, dQdQ_;
+  std::vector<int> pivots_;
+  bool matrix_valid_ = false;
+  double matrix_g_ = 0.0;
+  long newton_iterations_ = 0, failed_steps_ = 0, factorizations_ = 0;
+};
+
+}  // namespace heartemu::surrogate

@@ -1,0 +1,75 @@
+// The dedicated closed-loop step of the emulator (surrogate/emulator_loop.hpp): the eliminated
+// chamber pressure and its derivative against central finite differences and against the moment
+// equations it eliminates; whole queries of the shipped model give the same answer as the generic
+// circulation::FixedStepper (same BDF2 equations), in fewer Newton iterations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "surrogate/emulator_loop.hpp"
+#include "surrogate/emulator_run.hpp"
+
+using namespace heartemu;
+using namespace heartemu::surrogate;
+
+namespace {
+ChamberWall lv_wall(bool lengthening_detachment) {
+  ChamberWall w;
+  w.geometry = {140.0, 90.0};
+  w.passive.C = 0.4;
+  w.passive.k = 12.0;
+  w.rdq20.a_XB = 1.55e6 * 0.4;
+  w.lengthening_detachment = lengthening_detachment;
+  return w;
+}
+}  // namespace
+
+TEST(EmulatorLoop, EliminatedPressureSolvesTheMomentEquations) {
+  // μ from the closed form must satisfy the BDF-type moment equations μ = h + g (P μ_fP − r μ) with
+  // v, r from the discrete volume rate (V − h_V)/g.
+  const ChamberWall w = lv_wall(true);
+  const double g = 2.0 / 3.0 * 1e-3, h_V = 101.0, V = 100.0, P = 0.6, h0 = 0.02, h1 = 0.004;
+  const ChamberPressureDerivative pc = eliminated_chamber_pressure(w, V, P, g, h_V, h0, h1);
+  const double lambda = lumped::fibre_stretch(V, w.geometry);
+  const double v = -lumped::fibre_stretch_rate(V, lambda, (V - h_V) / g, w.geometry);
+  const double r = detachment_rate(v, w);
+  EXPECT_NEAR(pc.mu0, h0 + g * (P * w.rdq20.mu0_fP - r * pc.mu0), 1e-15);
+  EXPECT_NEAR(pc.mu1, h1 + g * (P * w.rdq20.mu1_fP - r * pc.mu1 - v * pc.mu0), 1e-15);
+  EXPECT_NEAR(pc.p, wall_pressure(w, V, active_tension(pc.mu1, lambda, w)), 1e-12 * std::abs(pc.p));
+}
+
+TEST(EmulatorLoop, PressureDerivativeMatchesFiniteDifferences) {
+  // Shortening and lengthening, both detachment laws, and the soft small-cavity branch (V < 1 mL).
+  for (bool detachment : {true, false}) {
+    const ChamberWall w = lv_wall(detachment);
+    for (double V : {0.6, 40.0, 100.0, 130.0}) {
+      for (double h_V : {V + 0.3, V - 0.2}) {
+        const double g = 1e-3, P = 0.7, h0 = 0.03, h1 = 0.005;
+        const double e = 1e-6 * std::max(1.0, V);
+        const double fd = (eliminated_chamber_pressure(w, V + e, P, g, h_V, h0, h1).p -
+                           eliminated_chamber_pressure(w, V - e, P, g, h_V, h0, h1).p) / (2.0 * e);
+        const double exact = eliminated_chamber_pressure(w, V, P, g, h_V, h0, h1).dpdV;
+        EXPECT_NEAR(exact, fd, 1e-6 * std::max(1.0, std::abs(fd))) << "V " << V << " h_V " << h_V << " detachment " << detachment;
+      }
+    }
+  }
+}
+
+TEST(EmulatorLoop, ShippedModelQueryEqualsTheGenericStepper) {
+  const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
+  for (const std::vector<std::string>& set : {std::vector<std::string>{},
+                                              std::vector<std::string>{"circulation.R_AR_SYS=0.576", "lumped.rdq20.Koff=3.5"}}) {
+    QueryOptions generic;
+    generic.generic_stepper = true;
+    const QueryResult a = e.query(set);
+    const QueryResult b = e.query(set, generic);
+    ASSERT_TRUE(a.dedicated_stepper);
+    ASSERT_FALSE(b.dedicated_stepper);
+    EXPECT_EQ(a.beats, b.beats);
+    for (const auto& [name, value] : b.biomarkers) {
+      EXPECT_NEAR(a.biomarkers.at(name), value, 1e-6 * std::max(1.0, std::abs(value))) << name;
+    }
+    // Fewer Newton iterations per step (measured ~2 vs ~5).
+    EXPECT_LT(static_cast<double>(a.newton_iterations) / a.steps, 0.6 * static_cast<double>(b.newton_iterations) / b.steps);
+  }
+}
