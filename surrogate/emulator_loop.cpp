@@ -10,7 +10,6 @@ namespace heartemu::surrogate {
 
 namespace {
 
-constexpr bool kFullNewton = true;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLn10 = 2.30258509299404568402;
 
@@ -157,7 +156,7 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
   dpdx_.resize(nodes_.size());
 }
 
-void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const double* h_full, bool jacobian) {
+void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const double* h_full) {
   const std::size_t n = unknowns_.size();
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& node = nodes_[i];
@@ -174,7 +173,7 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
   }
   // f into F_, ∂f/∂x into J_.
   std::fill(F_.begin(), F_.end(), 0.0);
-  if (jacobian) std::fill(J_.begin(), J_.end(), 0.0);
+  std::fill(J_.begin(), J_.end(), 0.0);
   for (const Branch& br : branches_) {
     const double dp = pressure_[br.from] - pressure_[br.to];
     double Rt = br.R + br.R_series, dR = 0.0;
@@ -189,11 +188,9 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
       Q = x[br.state];
       const double k = (1.0 - dR * Q) / br.L;  // ∂f_Q/∂dp
       F_[br.state] = (dp - Rt * Q) / br.L;
-      if (jacobian) {
-        J_[br.state * n + sf] += k * dpdx_[br.from];
-        J_[br.state * n + st] -= k * dpdx_[br.to];
-        J_[br.state * n + br.state] -= Rt / br.L;
-      }
+      J_[br.state * n + sf] += k * dpdx_[br.from];
+      J_[br.state * n + st] -= k * dpdx_[br.to];
+      J_[br.state * n + br.state] -= Rt / br.L;
     } else {
       Q = dp / Rt;
       dQ_ddp = 1.0 / Rt - dp * dR / (Rt * Rt);
@@ -203,7 +200,6 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
     const double w_to = nodes_[br.to].chamber >= 0 ? 1.0 : 1.0 / nodes_[br.to].C;
     F_[sf] -= w_from * Q;
     F_[st] += w_to * Q;
-    if (!jacobian) continue;
     if (br.state >= 0) {
       J_[sf * n + br.state] -= w_from;
       J_[st * n + br.state] += w_to;
@@ -216,7 +212,6 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
     }
   }
   for (std::size_t i = 0; i < n; ++i) F_[i] = x[i] - h_full[unknowns_[i]] - g * F_[i];
-  if (!jacobian) return;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) J_[i * n + j] = (i == j ? 1.0 : 0.0) - g * J_[i * n + j];
   }
@@ -232,22 +227,16 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
     const int i = unknowns_[k];
     x_[k] = bdf2 ? 2.0 * y[i] - previous_[i] : y[i];  // predictor: linear extrapolation
   }
-  // Newton with the factorised matrix of earlier steps kept while it converges fast (ρ < 0.25),
-  // refreshed at the current iterate otherwise; stop when the update, or its estimated remainder
-  // ρ/(1 − ρ)·|δ| (the linear-convergence bound used by CVODE), is below the tolerance.
-  if (matrix_g_ != g) matrix_valid_ = false;
+  // Full Newton (the exact Jacobian is cheap; keeping a factorised one across steps, as FixedStepper
+  // does, was measured slower: 3.9 iterations per step instead of 2.4, 3.45 vs 2.79 ms per beat).
+  // Stop when the update, or its estimated remainder ρ/(1 − ρ)·|δ| (ρ the contraction rate of the
+  // last two updates, the bound CVODE uses), is below the tolerance.
   bool converged = false;
   double previous_update = 0.0;
   for (int iteration = 0; iteration < 12 && !converged; ++iteration) {
-    const bool refresh = !matrix_valid_;
-    residual_and_jacobian(x_.data(), g, history_.data(), refresh);
+    residual_and_jacobian(x_.data(), g, history_.data());
     ++newton_iterations_;
-    if (refresh) {
-      ++factorizations_;
-      matrix_valid_ = small_lu_factor(J_.data(), pivots_.data(), n);
-      matrix_g_ = g;
-      if (!matrix_valid_) break;
-    }
+    if (!small_lu_factor(J_.data(), pivots_.data(), n)) break;
     for (double& f : F_) f = -f;
     small_lu_solve(J_.data(), pivots_.data(), F_.data(), n);
     double update = 0.0;
@@ -258,11 +247,9 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
     if (!std::isfinite(update)) break;
     const double rate = iteration > 0 ? update / previous_update : 1.0;
     converged = update < tolerance_ || (rate < 0.25 && rate / (1.0 - rate) * update < tolerance_);
-    if (!converged && (kFullNewton || (iteration > 0 && rate >= 0.25))) matrix_valid_ = false;
     previous_update = update;
   }
   if (!converged) {
-    matrix_valid_ = false;
     ++failed_steps_;
     return false;
   }
