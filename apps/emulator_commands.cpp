@@ -135,7 +135,7 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
         out << "\n" << r.beats << " beats" << (r.converged ? " (limit cycle)" : " (NOT converged)") << ", "
             << format_number(1e3 * r.seconds_per_beat) << " ms per heartbeat ("
             << format_number(r.T_HB / r.seconds_per_beat) << "x real time; "
-            << format_number(static_cast<double>(r.rhs_evaluations) / std::max(1L, r.steps)) << " circulation rhs and "
+            << (r.dedicated_stepper ? "dedicated loop step, " : "generic circulation step, ")
             << format_number(static_cast<double>(r.newton_iterations) / std::max(1L, r.steps)) << " Newton iterations per step)\nreport: "
             << std::filesystem::absolute(dir + "/report.html").lexically_normal().string() << "\n";
       }

@@ -3,7 +3,7 @@
 // (cases/lumped/rdq20_E.toml, fixed-step partitioned scheme, 154 states), both from their own
 // limit cycle and both in this process, on one core:
 //   BM_lumped_fom       one FOM beat (the baseline)
-//   BM_emulator_beat    one emulator beat (Eigen path); counters: ratio to the FOM, real-time factor
+//   BM_emulator_beat    emulator beats (Eigen path, 10 per query); counters: ratio to the FOM, real-time factor
 //   BM_emulator_torch   the same with the libtorch evaluation of the networks
 //   BM_emulator_batch   100 queries at Latin-hypercube points of the training box, each to its limit
 //                       cycle from the previous one (as `query --samples` does); items = heartbeats
@@ -50,22 +50,28 @@ void BM_lumped_fom(benchmark::State& state) {
 }
 
 void emulator_beat(benchmark::State& state, hs::Backend backend) {
+  // Queries of ten beats from the limit cycle (min_beats = max_beats), so that the per-query set-up
+  // (case resolution, calcium tables) weighs a tenth; the time per heartbeat counts the beats run.
+  constexpr int kBeats = 10;
+  long beats = 0;
   const hs::Emulator e(model(), backend);
   const hs::QueryResult first = e.query({});
   hs::QueryOptions o;
   o.initial_state = first.final_state;
-  o.max_beats = 1;
+  o.max_beats = kBeats;
   o.record = false;
   const auto t0 = std::clock();
   for (auto _ : state) {
-    const hs::QueryResult r = e.query({}, o);
+    const hs::QueryResult r = e.query({"circulation.min_beats=" + std::to_string(kBeats)}, o);
+    beats += r.beats;
     benchmark::DoNotOptimize(r.final_state.data());
   }
-  const double ms = 1e3 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC / static_cast<double>(state.iterations());
+  const double ms = 1e3 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC / static_cast<double>(beats);
   state.counters["ms_per_beat"] = ms;
   state.counters["real_time_factor"] = 1e3 * first.T_HB / ms;
   if (fom_ms() > 0.0) state.counters["speedup_vs_fom"] = fom_ms() / ms;
-  state.SetItemsProcessed(state.iterations());
+  state.counters["beats_per_query"] = static_cast<double>(beats) / static_cast<double>(state.iterations());
+  state.SetItemsProcessed(beats);
 }
 
 void BM_emulator_beat(benchmark::State& state) { emulator_beat(state, hs::Backend::eigen); }
