@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/errors.hpp"
 #include "fom/lumped/one_fibre.hpp"
 #include "surrogate/emulator_run.hpp"
 #include "surrogate/emulator_setup.hpp"
@@ -69,6 +70,14 @@ TEST(Train, BuildsNormalizedTrajectories) {
   const auto* koff = set.model.input("lumped.rdq20.Koff");
   ASSERT_NE(koff, nullptr);
   EXPECT_EQ(koff->unit, "1/s");
+  // A fixed drive scale from the spec ([emulator] drive_scale) replaces the training maximum.
+  auto fixed = spec;
+  fixed.drive_scale = 1.5;
+  const auto fixed_set = training::build_training_set(fixed, dataset());
+  for (const auto& net : fixed_set.model.chambers) EXPECT_DOUBLE_EQ(net.drive_scale, 1.5) << net.name;
+  std::string negative(kSpec);
+  negative.replace(negative.find("[emulator]"), 10, "[emulator]\ndrive_scale = -1.0");
+  EXPECT_THROW(training::parse_train_spec(negative, "toy.toml"), heartemu::InputError);
 }
 
 TEST(Train, FitIsReproducibleAndTheModelQueries) {
@@ -130,4 +139,28 @@ TEST(Train, AugmentationAddsTrainingTrajectoriesOnly) {
       EXPECT_LE(v, 1.0);
     }
   }
+}
+
+TEST(Train, ClosedLoopRoundsContinueTheFitOnTheEmulatorsOwnTrajectories) {
+  auto spec = training::parse_train_spec(kSpec, "toy.toml");
+  spec.closed_loop_rounds = 1;
+  spec.closed_loop_iterations = 2;
+  const auto dir = std::filesystem::temp_directory_path() / ("heartemu_toy_cl_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ostringstream log;
+  const auto m = training::train_emulator(spec, dataset(), (dir / "m.json").string(), "", log);
+  // One trajectory per training and validation sample whose closed-loop query ran (3 + 1).
+  EXPECT_EQ(m.training.at("closed_loop_rounds"), "1");
+  EXPECT_EQ(m.training.at("closed_loop_trajectories"), "4") << log.str();
+  EXPECT_NE(log.str().find("closed-loop round 1/1: 4 trajectories"), std::string::npos) << log.str();
+  // The continued fit starts from the first fit's weights: without rounds the first layer differs.
+  spec.closed_loop_rounds = 0;
+  std::ostringstream log0;
+  const auto m0 = training::train_emulator(spec, dataset(), (dir / "m0.json").string(), "", log0);
+  EXPECT_NE(m.chambers[1].layers[0].W, m0.chambers[1].layers[0].W);
+  // Not a dataset sample: the closed-loop validation still compares the one validation sample.
+  EXPECT_NE(log.str().find("closed-loop validation: 1 pairs"), std::string::npos) << log.str();
+  std::filesystem::remove_all(dir);
+  auto bad = std::string(kSpec) + "closed_loop_iterations = 0\n";
+  EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
 }

@@ -53,6 +53,7 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.hidden_layers = e["hidden_layers"].value_or(s.hidden_layers);
   s.harmonics = e["harmonics"].value_or(s.harmonics);
   s.time_scale = e["time_scale"].value_or(s.time_scale);
+  s.drive_scale = e["drive_scale"].value_or(s.drive_scale);
   if (const auto* a = e["decays"].as_array()) {
     s.decays.clear();
     for (const auto& v : *a) s.decays.push_back(v.value_or(0.0));
@@ -67,6 +68,11 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.validation_fraction = t["validation_fraction"].value_or(s.validation_fraction);
   s.test_fraction = t["test_fraction"].value_or(s.test_fraction);
   s.checkpoint_every = t["checkpoint_every"].value_or(s.checkpoint_every);
+  s.closed_loop_rounds = t["closed_loop_rounds"].value_or(s.closed_loop_rounds);
+  s.closed_loop_iterations = t["closed_loop_iterations"].value_or(s.closed_loop_iterations);
+  if (s.closed_loop_rounds < 0 || s.closed_loop_iterations < 1) {
+    throw InputError(label + ": [training] closed_loop_rounds >= 0 and closed_loop_iterations >= 1");
+  }
   s.threads = t["threads"].value_or(s.threads);
   s.augment = t["augment"].value_or(s.augment);
   s.augment_stretch = t["augment_stretch"].value_or(s.augment_stretch);
@@ -92,8 +98,9 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
     }
     s.chambers[std::string(name.str())] = cs;
   }
-  if (s.latent < 1 || s.hidden < 1 || s.hidden_layers < 1 || s.harmonics < 0 || s.dt <= 0 || s.time_scale <= 0) {
-    throw InputError(label + ": latent, hidden, hidden_layers >= 1, harmonics >= 0, dt > 0, time_scale > 0");
+  if (s.latent < 1 || s.hidden < 1 || s.hidden_layers < 1 || s.harmonics < 0 || s.dt <= 0 || s.time_scale <= 0 ||
+      s.drive_scale < 0) {
+    throw InputError(label + ": latent, hidden, hidden_layers >= 1, harmonics >= 0, dt > 0, time_scale > 0, drive_scale >= 0");
   }
   if (s.validation_fraction < 0 || s.test_fraction < 0 || s.validation_fraction + s.test_fraction >= 1) {
     throw InputError(label + ": validation_fraction + test_fraction must be in [0, 1)");
@@ -106,7 +113,7 @@ TrainSpec load_train_spec(const std::string& path) { return parse_train_spec(rea
 namespace {
 
 /// Appends spec.augment RU-response trajectories per training sample (train.hpp, ru_response.hpp).
-void augment_training_set(const TrainSpec& spec, TrainingSet& set, const std::vector<surrogate::EmulatedCase>& cases,
+void augment_training_set(const TrainSpec& spec, TrainingSet& set,
                           const std::vector<std::vector<std::vector<double>>>& lambdas, int steps, double T) {
   if (spec.augment <= 0) return;
   const surrogate::EmulatorModel& m = set.model;
@@ -151,6 +158,47 @@ void augment_training_set(const TrainSpec& spec, TrainingSet& set, const std::ve
   }
 }
 
+
+/// One closed-loop round's trajectories (TrainSpec::closed_loop_rounds): per training and validation sample, the
+/// emulator's own limit-cycle stretch history of each chamber and the FOM RU's response to it.
+/// Returns how many samples were added (a query that fails is skipped).
+int add_closed_loop_trajectories(TrainingSet& set, int steps, double T) {
+  const surrogate::EmulatorModel& m = set.model;
+  const surrogate::Emulator emulator(m);
+  const std::size_t n = set.split.size();
+  int added = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    // Dataset samples of the training and validation splits (the validation loss of the continued
+    // fit then weighs the loop's stretch histories too).
+    if (set.split[s] > 1 || set.sample_index[s] < 0) continue;
+    surrogate::QueryResult r;
+    try {
+      r = emulator.query(set.overrides[s]);
+    } catch (const SolverError&) {
+      continue;
+    }
+    const surrogate::EmulatedCase ec = surrogate::emulated_case(m, set.overrides[s]);
+    for (std::size_t c = 0; c < m.chambers.size(); ++c) {
+      const surrogate::ChamberNet& net = m.chambers[c];
+      const std::vector<double>& column = r.last_beat.column("lambda_" + net.name);
+      const std::vector<double> lambda(column.begin(), column.begin() + steps);  // t = k dt, k < steps
+      const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], lambda, m.dt, 3);
+      ChamberTrajectories& tr = set.chambers[c];
+      std::vector<double> u(net.input_size());
+      for (int k = 0; k < steps; ++k) {
+        surrogate::chamber_inputs(net, ec.queries[c], k * m.dt, T, lambda[k], u.data());
+        tr.exogenous.insert(tr.exogenous.end(), u.begin() + net.latent, u.end());
+        tr.target.push_back(P[k]);
+      }
+    }
+    set.split.push_back(set.split[s]);
+    set.sample_index.push_back(-1);  // not a dataset sample
+    set.overrides.push_back(set.overrides[s]);
+    set.biomarkers.emplace_back();
+    ++added;
+  }
+  return added;
+}
 }  // namespace
 
 TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset_dir) {
@@ -292,7 +340,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
       }
     }
     net.permissivity_scale = scale > 0 ? scale : 1.0;
-    net.drive_scale = d_max > 0 ? d_max : 1.0;
+    net.drive_scale = spec.drive_scale > 0 ? spec.drive_scale : (d_max > 0 ? d_max : 1.0);
     tr.exogenous.resize(n * steps * tr.features);
     tr.target.resize(n * steps);
     std::vector<double> u(net.input_size());
@@ -306,7 +354,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     set.chambers.push_back(std::move(tr));
     lambdas.push_back(std::move(lambda));
   }
-  augment_training_set(spec, set, cases, lambdas, steps, T);
+  augment_training_set(spec, set, lambdas, steps, T);
   return set;
 }
 
@@ -319,13 +367,28 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   const long augmented = std::count(set.sample_index.begin(), set.sample_index.end(), -1LL);
   progress << "train: " << set.sample_index.size() - augmented << " ok samples (" << counts[0] - augmented << " train + "
            << augmented << " RU-augmented, " << counts[1] << " validation, " << counts[2] << " test)\n";
-  const TrainReport report = fit_chambers(spec, set, progress, out_path + ".checkpoint");
+  TrainReport report = fit_chambers(spec, set, progress, out_path + ".checkpoint");
+  if (spec.closed_loop_rounds > 0) {
+    const int steps = set.chambers.front().steps;
+    const double T = steps * set.model.dt;
+    TrainSpec round_spec = spec;
+    round_spec.adam_iterations = spec.closed_loop_iterations;
+    for (int round = 1; round <= spec.closed_loop_rounds; ++round) {
+      const int added = add_closed_loop_trajectories(set, steps, T);
+      progress << "train: closed-loop round " << round << "/" << spec.closed_loop_rounds << ": " << added
+               << " trajectories from the emulator's own stretch histories\n";
+      report = fit_chambers(round_spec, set, progress, out_path + ".checkpoint");
+    }
+  }
   surrogate::EmulatorModel& m = set.model;
   for (const auto& [k, v] : report.final_loss) m.errors["teacher_forced_loss"][k] = v;
   m.training = {{"spec", spec.spec_text},
                 {"seed", std::to_string(spec.seed)},
                 {"train_samples", std::to_string(counts[0] - augmented)},
                 {"augmented_trajectories", std::to_string(augmented)},
+                {"closed_loop_rounds", std::to_string(spec.closed_loop_rounds)},
+                {"closed_loop_trajectories",
+                 std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented)},
                 {"validation_samples", std::to_string(counts[1])},
                 {"test_samples", std::to_string(counts[2])},
                 {"fit_wall_seconds", format_number(report.wall_seconds)}};
@@ -341,7 +404,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   for (int which : {1, 2}) {
     std::vector<surrogate::RunPair> pairs;
     for (std::size_t i = 0; i < set.split.size(); ++i) {
-      if (set.split[i] != which) continue;
+      if (set.split[i] != which || set.sample_index[i] < 0) continue;  // dataset samples only
       try {
         pairs.push_back(surrogate::emulate_sample(emulator, set.overrides[i], set.biomarkers[i], ColumnTable{},
                                                   "sample " + std::to_string(set.sample_index[i])));

@@ -41,6 +41,9 @@ struct TrainSpec {
   int harmonics = 1;
   std::vector<double> decays{0.01, 0.03, 0.1, 0.3};  ///< [s] activation feature decay times
   double time_scale = 0.05;        ///< τ [s]
+  /// d_s of every chamber's calcium drive min(c̄/K_d / d_s, 1.5) [-]; 0 = the training maximum of
+  /// c̄/K_d (the default). The shipped model fixes 1.5 (docs/emulators.md §7).
+  double drive_scale = 0.0;
   std::map<std::string, ChamberTrainSpec> chambers;  ///< LV RV LA RA
   unsigned long long seed = 1;
   int warmup_beats = 1;
@@ -57,6 +60,13 @@ struct TrainSpec {
   /// targets from the FOM's own RU. 0 = none.
   int augment = 0;
   double augment_stretch = 0.3;
+  /// Closed-loop rounds (DAgger, Ross, Gordon & Bagnell, AISTATS 2011): after the fit, run the
+  /// emulator in closed loop on every training sample, add the FOM RU's response (ru_response.hpp)
+  /// to the stretch history the emulator itself produced, and continue the fit from the current
+  /// weights for closed_loop_iterations Adam iterations (L-BFGS as configured). Teacher forcing
+  /// trains on the FOM's stretch histories only; these rounds train on the ones the loop visits.
+  int closed_loop_rounds = 0;
+  int closed_loop_iterations = 100;
   int checkpoint_every = 50;       ///< write MODEL.checkpoint every this many iterations (0 = never)
   std::string spec_text;           ///< the spec file as written
 };

@@ -49,6 +49,17 @@ Net init_net(int latent, int features, int hidden, int hidden_layers) {
   return n;
 }
 
+/// The weights of a trained chamber as a Net (a closed-loop round continues from them).
+Net import_net(const surrogate::ChamberNet& net) {
+  Net n;
+  n.latent = net.latent;
+  for (const auto& L : net.layers) {
+    n.W.push_back(torch::from_blob(const_cast<double*>(L.W.data()), {L.rows, L.cols}, kF64).clone().set_requires_grad(true));
+    n.b.push_back(torch::from_blob(const_cast<double*>(L.b.data()), {L.rows}, kF64).clone().set_requires_grad(true));
+  }
+  return n;
+}
+
 /// The gated update of surrogate/latent_chamber.cpp: z + (1 − exp(−k dt))(σ(o_a) − z), k = softplus(o_k)/τ.
 Tensor step(const Net& n, const Tensor& z, const Tensor& pre_k, const Tensor& Wz, double dt, double tau) {
   Tensor a = torch::tanh(torch::addmm(pre_k, z, Wz.t()));
@@ -125,11 +136,13 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
   std::mutex mutex;
   const std::size_t nc = set.model.chambers.size();
   // Initial weights drawn in chamber order before any fit starts, so the result does not depend on
-  // how the chambers are scheduled over threads.
+  // how the chambers are scheduled over threads; a chamber that has weights continues from them.
   std::vector<Net> nets;
   for (std::size_t c = 0; c < nc; ++c) {
     torch::manual_seed(spec.seed * 1000003ULL + c);
-    nets.push_back(init_net(set.model.chambers[c].latent, set.chambers[c].features, spec.hidden, spec.hidden_layers));
+    const surrogate::ChamberNet& net = set.model.chambers[c];
+    nets.push_back(net.layers.empty() ? init_net(net.latent, set.chambers[c].features, spec.hidden, spec.hidden_layers)
+                                      : import_net(net));
   }
   auto say = [&](const std::string& line) {
     std::lock_guard<std::mutex> lock(mutex);
