@@ -103,7 +103,8 @@ RunPair emulate_sample(const Emulator& emulator, const std::vector<std::string>&
   return p;
 }
 
-std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only) {
+std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only,
+                                      std::vector<std::string>* not_periodic) {
   training::DatasetPaths paths{dataset};
   const training::DatasetIdentity id = training::read_identity(paths.identity());
   const auto& m = emulator.model();
@@ -124,6 +125,10 @@ std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::strin
     if (entry.status != training::kStatusOk) continue;
     if (test_split_only && std::find(only.begin(), only.end(), index) == only.end()) continue;
     const training::SampleData s = training::read_sample(dataset + "/" + entry.file, true);
+    if (!training::reached_limit_cycle(s)) {
+      if (not_periodic) not_periodic->push_back(id.design_name + " sample " + std::to_string(index));
+      continue;
+    }
     try {
       pairs.push_back(emulate_sample(emulator, s.record.overrides, s.biomarkers, s.series,
                                      id.design_name + " sample " + std::to_string(index)));
@@ -136,7 +141,7 @@ std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::strin
       pairs.push_back(p);
     }
   }
-  if (pairs.empty()) throw InputError(dataset + ": no ok samples to compare with");
+  if (pairs.empty()) throw InputError(dataset + ": no ok samples (that reached a limit cycle) to compare with");
   return pairs;
 }
 
@@ -177,6 +182,7 @@ Comparison compare_pairs(const std::vector<RunPair>& pairs) {
 void store_errors(const Comparison& c, std::map<std::string, double>& into) {
   into["pairs"] = static_cast<double>(c.pairs.size());
   into["failed"] = static_cast<double>(c.failed);
+  into["left_out_not_periodic"] = static_cast<double>(c.left_out.size());
   for (const auto& [k, s] : c.biomarkers) {
     into[k + ".mean_rel"] = s.mean_rel;
     into[k + ".max_rel"] = s.max_rel;
@@ -186,7 +192,10 @@ void store_errors(const Comparison& c, std::map<std::string, double>& into) {
 }
 
 std::string summary_line(const Comparison& c) {
-  std::string s = std::to_string(c.pairs.size()) + " pairs (" + std::to_string(c.failed) + " emulations failed), max rel:";
+  std::string s = std::to_string(c.pairs.size()) + " pairs (" + std::to_string(c.failed) + " emulations failed" +
+                  (c.left_out.empty() ? std::string()
+                                      : ", " + std::to_string(c.left_out.size()) + " FOM samples not periodic, left out") +
+                  "), max rel:";
   for (const auto& k : key_biomarkers()) {
     const auto it = c.biomarkers.find(k);
     if (it != c.biomarkers.end()) s += " " + k + " " + format_number(100 * it->second.max_rel) + "%";
@@ -196,7 +205,9 @@ std::string summary_line(const Comparison& c) {
 
 std::string comparison_json(const Comparison& c) {
   std::ostringstream o;
-  o << "{\n  \"pairs\": " << c.pairs.size() << ",\n  \"failed\": " << c.failed << ",\n  \"labels\": [";
+  o << "{\n  \"pairs\": " << c.pairs.size() << ",\n  \"failed\": " << c.failed << ",\n  \"left_out_not_periodic\": [";
+  for (std::size_t i = 0; i < c.left_out.size(); ++i) o << (i ? ", " : "") << quote_string(c.left_out[i]);
+  o << "],\n  \"labels\": [";
   for (std::size_t i = 0; i < c.pairs.size(); ++i) {
     o << (i ? ", " : "") << "[" << quote_string(c.pairs[i].a.label) << ", " << quote_string(c.pairs[i].b.label) << "]";
   }
@@ -222,6 +233,9 @@ std::string comparison_html(const Comparison& c, const std::string& title) {
   page.subtitle = std::to_string(c.pairs.size()) + " pair(s): A = candidate, B = reference; rel = |A - B| / |B|";
   for (std::size_t i = 0; i < c.pairs.size() && i < 20; ++i) {
     page.metadata.push_back({"pair " + std::to_string(i + 1), c.pairs[i].a.label + "  vs  " + c.pairs[i].b.label});
+  }
+  for (const auto& label : c.left_out) {
+    page.metadata.push_back({"left out", label + " (the FOM did not reach a limit cycle)"});
   }
   // Biomarker table: value = max relative error [%]; the notes list the rest.
   for (const auto& [k, s] : c.biomarkers) {

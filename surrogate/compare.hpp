@@ -36,6 +36,8 @@ struct Comparison {
   std::map<std::string, ErrorStats> traces;  ///< relative L2 (mean_rel/max_rel)
   std::vector<RunPair> pairs;
   int failed = 0;  ///< pairs whose candidate has no biomarkers (an emulation that failed)
+  /// FOM samples left out: runs that did not reach a limit cycle (training::reached_limit_cycle).
+  std::vector<std::string> left_out;
 };
 
 /// Reads biomarkers.json and series.csv of a run folder. InputError when biomarkers.json is missing.
@@ -46,7 +48,10 @@ RunPair emulate_sample(const Emulator& emulator, const std::vector<std::string>&
                        const std::string& label);
 /// Every ok sample of a dataset (or, with `test_split_only` and the model's own training dataset,
 /// only the samples its training held out as test split), emulated and paired with the FOM.
-std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only);
+/// `not_periodic` (optional) receives the labels of the ok samples left out because the FOM did not
+/// reach a limit cycle (their last beat is one of several: no biomarkers to compare with).
+std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only,
+                                      std::vector<std::string>* not_periodic = nullptr);
 
 Comparison compare_pairs(const std::vector<RunPair>& pairs);
 /// "<biomarker>.mean_rel", ".max_rel", "trace.<column>.max_rel", ... into `into`.

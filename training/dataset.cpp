@@ -318,6 +318,7 @@ int dataset_info(const std::string& root, std::ostream& out, std::ostream& err) 
   double wall = 0.0;
   std::set<std::string> hosts, biomarkers;
   std::size_t series_rows = 0, series_columns = 0;
+  std::vector<long long> not_periodic;
   for (long long i = 0; i < d.identity.samples; ++i) {
     const std::string path = d.paths.sample(i);
     if (!fs::exists(path)) continue;
@@ -329,11 +330,14 @@ int dataset_info(const std::string& root, std::ostream& out, std::ostream& err) 
       ++by_status[rec.status];
       wall += rec.wall_seconds;
       hosts.insert(rec.host);
-      if (rec.status == kStatusOk && biomarkers.empty()) {
-        const SampleData s = read_sample(path, true);
-        for (const auto& [k, v] : s.biomarkers) biomarkers.insert(k);
-        series_rows = s.series.rows();
-        series_columns = s.series.names.size();
+      if (rec.status == kStatusOk) {
+        const SampleData s = read_sample(path, biomarkers.empty());
+        if (!reached_limit_cycle(s)) not_periodic.push_back(i);
+        if (biomarkers.empty()) {
+          for (const auto& [k, v] : s.biomarkers) biomarkers.insert(k);
+          series_rows = s.series.rows();
+          series_columns = s.series.names.size();
+        }
       }
     } catch (const std::exception&) {
       ++unreadable;
@@ -344,6 +348,16 @@ int dataset_info(const std::string& root, std::ostream& out, std::ostream& err) 
   for (const auto& [s, n] : by_status) out << (k++ ? ", " : "") << n << " " << s;
   if (unreadable) out << (k ? ", " : "") << unreadable << " unreadable";
   out << "), " << d.identity.samples - present << " missing\n";
+  if (by_status.count(kStatusOk)) {
+    out << "limit cycle  " << by_status[kStatusOk] - static_cast<long long>(not_periodic.size()) << " of "
+        << by_status[kStatusOk] << " ok samples reached it";
+    if (!not_periodic.empty()) {
+      out << " (not periodic, left out by train and compare:";
+      for (long long i : not_periodic) out << " " << i;
+      out << ")";
+    }
+    out << "\n";
+  }
   out << "size         " << format_number(static_cast<double>(bytes) / 1e6) << " MB\n"
       << "FOM time     " << fmt_seconds(wall) << " in total over " << hosts.size() << " host(s)\n";
   if (series_columns) {
@@ -494,7 +508,7 @@ int dataset_export_csv(const std::string& root, const std::string& out_path, boo
     csv << "sample,status";
     for (const auto& n : d.identity.point_names) csv << "," << n;
     for (const auto& n : names) csv << "," << n;
-    csv << "\n";
+    csv << ",limit_cycle\n";  // 1: the run reached its limit cycle (reached_limit_cycle), 0: not; empty: failed
     for (const auto& s : samples) {
       csv << s.record.index << "," << s.record.status;
       for (double v : s.record.point) csv << "," << format_number_exact(v);
@@ -503,6 +517,7 @@ int dataset_export_csv(const std::string& root, const std::string& out_path, boo
         csv << ",";
         if (it != s.biomarkers.end() && std::isfinite(it->second)) csv << format_number_exact(it->second);
       }
+      csv << "," << (s.record.status == kStatusOk ? (reached_limit_cycle(s) ? "1" : "0") : "");
       csv << "\n";
     }
   } else {

@@ -87,4 +87,13 @@ struct SampleData {
 
 SampleData read_sample(const std::string& path, bool with_series);
 
+/// Whether the run reached its limit cycle (solver statistic "converged" of the circulation and
+/// lumped kinds; true for kinds that do not report one). A non-periodic run (e.g. the lumped heart's
+/// period-2 alternans at high contractility) has no limit-cycle biomarkers: its last beat is one of
+/// several, so `train` and `compare` leave it out.
+inline bool reached_limit_cycle(const SampleData& s) {
+  const auto it = s.solver.find("converged");
+  return it == s.solver.end() || it->second != 0.0;
+}
+
 }  // namespace heartemu::training

@@ -1,6 +1,7 @@
 // Accuracy of the shipped emulator models/lumped_emulator.json against the lumped FOM
 // (docs/emulators.md §7), on data shipped with it (exports of `heartemu dataset export-csv`):
-//   models/lumped_emulator_test.csv    the 20 held-out samples (design lumped_emulator_test.toml)
+//   models/lumped_emulator_test.csv    the held-out samples (design lumped_emulator_test.toml: 30 points,
+//                                      the 23 where the FOM reaches a limit cycle; limit_cycle = 1)
 //   models/lumped_emulator_live0d.csv  column E with R_AR_SYS or C_AR_SYS 20 % outside the training range
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
 // STATUS: the format-2 model (learned RU permissivity, exact crossbridges) is stable in closed loop but
@@ -29,14 +30,15 @@ std::vector<RunPair> pairs_from_export(const Emulator& e, const std::string& pat
   std::string line;
   std::getline(in, line);
   const auto names = split(line, ',');
+  EXPECT_EQ(names.back(), "limit_cycle") << path << ": re-export with `heartemu dataset export-csv`";
   std::vector<RunPair> pairs;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     const auto cells = split(line, ',');
-    if (cells.size() != names.size() || cells[1] != "ok") continue;
+    if (cells.size() != names.size() || cells[1] != "ok" || cells.back() != "1") continue;  // ok, limit cycle reached
     std::vector<std::string> overrides;
     std::map<std::string, double> fom;
-    for (std::size_t j = 2; j < names.size(); ++j) {
+    for (std::size_t j = 2; j + 1 < names.size(); ++j) {
       if (names[j].find('.') != std::string::npos) overrides.push_back(names[j] + "=" + cells[j]);
       else fom[names[j]] = std::stod(cells[j]);
     }
@@ -63,7 +65,7 @@ Emulator shipped() { return Emulator(load_model(std::string(HEARTEMU_SOURCE_DIR)
 TEST(LumpedEmulator, HeldOutErrorsWithinTheIssueLimits) {
   const Emulator e = shipped();
   const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_test.csv");
-  ASSERT_EQ(pairs.size(), 20u);
+  ASSERT_GE(pairs.size(), 20u);  // the issue's 20 held-out samples (23 periodic of 30)
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 

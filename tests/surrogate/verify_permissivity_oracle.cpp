@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 
 #include "fom/lumped/ru_implicit.hpp"
@@ -57,14 +58,22 @@ struct RuOracle {
 }  // namespace
 
 TEST(PermissivityOracle, FomRegulatoryUnitsThroughTheExactCrossbridgesReproduceTheFom) {
-  const std::string dir = std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d/samples/";
+  // HEARTEMU_ORACLE_SAMPLES=DATASET/samples/ checks another dataset of the lumped_emulator designs
+  // (e.g. the held-out test set: is the exact part right at the design corners too?).
+  const char* other = std::getenv("HEARTEMU_ORACLE_SAMPLES");
+  const std::string dir = other ? std::string(other) + "/"
+                                : std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d/samples/";
   auto model = surrogate::synthetic::synthetic_model();
   if (const char* e = std::getenv("HEARTEMU_ORACLE_DT")) model.dt = std::atof(e);
   const surrogate::Emulator emulator(model);
   double worst_volume = 0.0, worst_flow = 0.0;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0;; ++i) {
     char name[64];
     std::snprintf(name, sizeof name, "sample_%06d.h5", i);
+    if (!std::filesystem::exists(dir + name)) {
+      EXPECT_GE(i, 4) << dir;  // the shipped live-0D set has 4 samples
+      break;
+    }
     const auto sample = training::read_sample(dir + name, true);
     surrogate::QueryOptions o;
     RuOracle oracle(surrogate::emulated_case(emulator.model(), sample.record.overrides), emulator.model().dt);

@@ -50,6 +50,9 @@ TEST_F(SnapshotsCli, SnapshotsInfoValidateExport) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("present      5 (5 ok), 0 missing"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("circulation.R_AR_SYS  ["), std::string::npos) << r.out;
+  // Four beats from the case's initial state are not a limit cycle: info says so, per sample.
+  EXPECT_NE(r.out.find("limit cycle  0 of 5 ok samples reached it (not periodic, left out by train and compare: 0 1 2 3 4)"),
+            std::string::npos) << r.out;
   r = heartemu("dataset export-csv " + path("ds") + " --out " + path("bio.csv"));
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = test::slurp(path("bio.csv"));
@@ -121,6 +124,24 @@ TEST_F(SnapshotsCli, MergeUnitesShardFolders) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("5 of 5 samples"), std::string::npos) << r.out;
   EXPECT_EQ(heartemu("dataset validate " + path("m")).status, 0);
+}
+
+TEST_F(SnapshotsCli, CompareLeavesOutSamplesThatDidNotReachALimitCycle) {
+  // Two lumped-heart samples of three beats at most: one with a loose limit-cycle tolerance (reached),
+  // one with a tight one (not reached: its last beat is not the limit cycle's).
+  const std::string points = file("p.csv", "circulation.cycle_tolerance\n0.5\n1e-9\n");
+  const std::string d = file("d.toml", "[design]\nname = \"t_lc\"\ncase = \"" + std::string(HEARTEMU_SOURCE_DIR) +
+                                           "/cases/lumped/rdq20_E.toml\"\nsampler = \"csv\"\npoints = \"" + points +
+                                           "\"\n\n[fixed]\n\"circulation.max_beats\" = 3\n");
+  ASSERT_EQ(heartemu("snapshots " + d + " --out " + path("ds") + " -q").status, 0);
+  Result r = heartemu("dataset info " + path("ds"));
+  EXPECT_NE(r.out.find("limit cycle  1 of 2 ok samples reached it (not periodic, left out by train and compare: 1)"),
+            std::string::npos) << r.out;
+  r = heartemu("compare " + std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json " + path("ds") + " --out " + path("cmp"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1 pairs (0 emulations failed, 1 FOM samples not periodic, left out)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("t_lc sample 1 left out: the FOM did not reach a limit cycle"), std::string::npos) << r.err;
+  EXPECT_NE(test::slurp(path("cmp/compare.json")).find("\"left_out_not_periodic\": [\"t_lc sample 1\"]"), std::string::npos);
 }
 
 }  // namespace

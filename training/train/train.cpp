@@ -230,10 +230,18 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     m.chambers.push_back(net);
   }
   // The samples, in index order.
+  // Samples whose FOM did not reach a limit cycle are left out: their last beat is one of several
+  // (the lumped heart's period-2 alternans at high contractility), so neither the one-beat warm-up of
+  // the teacher-forced loss nor the closed-loop biomarkers mean anything for them.
   std::vector<SampleData> samples;
   for (const auto& [index, entry] : read_all_manifests(paths)) {
     if (entry.status != kStatusOk) continue;
-    samples.push_back(read_sample(dataset_dir + "/" + entry.file, true));
+    SampleData s = read_sample(dataset_dir + "/" + entry.file, true);
+    if (!reached_limit_cycle(s)) {
+      set.not_periodic.push_back(index);
+      continue;
+    }
+    samples.push_back(std::move(s));
     set.sample_index.push_back(index);
   }
   if (samples.size() < 2) throw InputError(dataset_dir + ": fewer than 2 ok samples");
@@ -366,14 +374,29 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   for (int s : set.split) ++counts[s];
   const long augmented = std::count(set.sample_index.begin(), set.sample_index.end(), -1LL);
   progress << "train: " << set.sample_index.size() - augmented << " ok samples (" << counts[0] - augmented << " train + "
-           << augmented << " RU-augmented, " << counts[1] << " validation, " << counts[2] << " test)\n";
+           << augmented << " RU-augmented, " << counts[1] << " validation, " << counts[2] << " test)";
+  if (!set.not_periodic.empty()) {
+    progress << "; left out " << set.not_periodic.size() << " that did not reach a limit cycle:";
+    for (long long i : set.not_periodic) progress << " " << i;
+  }
+  progress << "\n";
   TrainReport report = fit_chambers(spec, set, progress, out_path + ".checkpoint");
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
     const double T = steps * set.model.dt;
     TrainSpec round_spec = spec;
     round_spec.adam_iterations = spec.closed_loop_iterations;
+    // The closed-loop test errors before each round (progress only; the model file stores the final ones).
+    auto test_errors = [&](const std::string& when) {
+      if (test_dataset.empty()) return;
+      const surrogate::Emulator e(set.model);
+      std::vector<std::string> not_periodic;
+      auto cmp = surrogate::compare_pairs(surrogate::model_vs_dataset(e, test_dataset, false, &not_periodic));
+      cmp.left_out = not_periodic;
+      progress << "train: closed-loop test " << when << ": " << surrogate::summary_line(cmp) << "\n";
+    };
     for (int round = 1; round <= spec.closed_loop_rounds; ++round) {
+      test_errors("before round " + std::to_string(round));
       const int added = add_closed_loop_trajectories(set, steps, T);
       progress << "train: closed-loop round " << round << "/" << spec.closed_loop_rounds << ": " << added
                << " trajectories from the emulator's own stretch histories\n";
@@ -390,6 +413,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
                 {"closed_loop_trajectories",
                  std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented)},
                 {"validation_samples", std::to_string(counts[1])},
+                {"left_out_not_periodic", std::to_string(set.not_periodic.size())},
                 {"test_samples", std::to_string(counts[2])},
                 {"fit_wall_seconds", format_number(report.wall_seconds)}};
   std::string split_text;
@@ -422,8 +446,10 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
              << surrogate::summary_line(cmp) << "\n";
   }
   if (!test_dataset.empty()) {
-    const auto pairs = surrogate::model_vs_dataset(emulator, test_dataset, false);
-    const auto cmp = surrogate::compare_pairs(pairs);
+    std::vector<std::string> not_periodic;
+    const auto pairs = surrogate::model_vs_dataset(emulator, test_dataset, false, &not_periodic);
+    auto cmp = surrogate::compare_pairs(pairs);
+    cmp.left_out = not_periodic;
     surrogate::store_errors(cmp, m.errors["test"]);
     m.dataset["test_path"] = test_dataset;
     m.dataset["test_design_sha256"] = read_identity(DatasetPaths{test_dataset}.identity()).design_sha256;

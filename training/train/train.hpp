@@ -85,7 +85,8 @@ struct ChamberTrajectories {
 
 struct TrainingSet {
   surrogate::EmulatorModel model;   ///< metadata, normalization, inputs; weights empty
-  std::vector<long long> sample_index;  ///< dataset indices of the ok samples used
+  std::vector<long long> sample_index;  ///< dataset indices of the ok samples used (-1: added trajectories)
+  std::vector<long long> not_periodic;  ///< ok samples left out: the FOM did not reach a limit cycle
   std::vector<std::vector<std::string>> overrides;  ///< per sample
   std::vector<std::map<std::string, double>> biomarkers;  ///< FOM biomarkers per sample
   std::vector<int> split;           ///< 0 train, 1 validation, 2 test
