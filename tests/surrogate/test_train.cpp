@@ -80,6 +80,15 @@ TEST(Train, BuildsNormalizedTrajectories) {
   EXPECT_THROW(training::parse_train_spec(negative, "toy.toml"), heartemu::InputError);
 }
 
+TEST(Train, RelativeLossFitsToo) {
+  auto spec = training::parse_train_spec(std::string(kSpec) + "relative_floor = 0.02\n", "toy.toml");
+  ASSERT_DOUBLE_EQ(spec.relative_floor, 0.02);
+  auto set = training::build_training_set(spec, dataset());
+  std::ostringstream log;
+  const auto r = training::fit_chambers(spec, set, log, "");
+  for (const auto& [k, v] : r.final_loss) EXPECT_TRUE(std::isfinite(v) && v > 0.0) << k;
+}
+
 TEST(Train, FitIsReproducibleAndTheModelQueries) {
   const auto spec = training::parse_train_spec(kSpec, "toy.toml");
   std::ostringstream log1, log2;
@@ -163,4 +172,5 @@ TEST(Train, ClosedLoopRoundsContinueTheFitOnTheEmulatorsOwnTrajectories) {
   std::filesystem::remove_all(dir);
   auto bad = std::string(kSpec) + "closed_loop_iterations = 0\n";
   EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "relative_floor = -0.1\n", "toy.toml"), heartemu::InputError);
 }

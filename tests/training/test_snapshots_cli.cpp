@@ -142,6 +142,11 @@ TEST_F(SnapshotsCli, CompareLeavesOutSamplesThatDidNotReachALimitCycle) {
   EXPECT_NE(r.out.find("1 pairs (0 emulations failed, 1 FOM samples not periodic, left out)"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("t_lc sample 1 left out: the FOM did not reach a limit cycle"), std::string::npos) << r.err;
   EXPECT_NE(test::slurp(path("cmp/compare.json")).find("\"left_out_not_periodic\": [\"t_lc sample 1\"]"), std::string::npos);
+  // train leaves it out too: one periodic sample is not enough to train on, and it says why.
+  const std::string spec = file("s.toml", "[emulator]\nname = \"t\"\n[chambers.LV]\n[chambers.RV]\n[chambers.LA]\n[chambers.RA]\n[training]\nadam_iterations = 1\n");
+  r = heartemu("train " + spec + " --data " + path("ds") + " --out " + path("m.json"));
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("fewer than 2 ok samples that reached a limit cycle (1 did not"), std::string::npos) << r.err;
 }
 
 }  // namespace

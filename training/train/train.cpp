@@ -68,6 +68,7 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.validation_fraction = t["validation_fraction"].value_or(s.validation_fraction);
   s.test_fraction = t["test_fraction"].value_or(s.test_fraction);
   s.checkpoint_every = t["checkpoint_every"].value_or(s.checkpoint_every);
+  s.include_not_periodic = t["include_not_periodic"].value_or(s.include_not_periodic);
   s.closed_loop_rounds = t["closed_loop_rounds"].value_or(s.closed_loop_rounds);
   s.closed_loop_iterations = t["closed_loop_iterations"].value_or(s.closed_loop_iterations);
   if (s.closed_loop_rounds < 0 || s.closed_loop_iterations < 1) {
@@ -76,6 +77,11 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.threads = t["threads"].value_or(s.threads);
   s.augment = t["augment"].value_or(s.augment);
   s.augment_stretch = t["augment_stretch"].value_or(s.augment_stretch);
+  s.relative_floor = t["relative_floor"].value_or(s.relative_floor);
+  s.relative_iterations = t["relative_iterations"].value_or(s.relative_iterations);
+  if (s.relative_floor < 0.0 || s.relative_iterations < 1) {
+    throw InputError(label + ": [training] relative_floor >= 0 and relative_iterations >= 1");
+  }
   const toml::table* chambers = tbl["chambers"].as_table();
   if (!chambers || chambers->empty()) throw InputError(label + ": [chambers.<X>] tables are required");
   for (const auto& [name, node] : *chambers) {
@@ -239,12 +245,17 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     SampleData s = read_sample(dataset_dir + "/" + entry.file, true);
     if (!reached_limit_cycle(s)) {
       set.not_periodic.push_back(index);
-      continue;
+      if (!spec.include_not_periodic) continue;
     }
     samples.push_back(std::move(s));
     set.sample_index.push_back(index);
   }
-  if (samples.size() < 2) throw InputError(dataset_dir + ": fewer than 2 ok samples");
+  if (samples.size() < 2) {
+    throw InputError(dataset_dir + ": fewer than 2 ok samples" +
+                     (set.not_periodic.empty() ? std::string()
+                                               : " that reached a limit cycle (" + std::to_string(set.not_periodic.size()) +
+                                                     " did not: [training] include_not_periodic = true keeps them)"));
+  }
   // Input keys and their training ranges.
   const ParameterRegistry registry = surrogate::emulated_registry(m);
   std::vector<std::string> keys;
@@ -376,15 +387,24 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   progress << "train: " << set.sample_index.size() - augmented << " ok samples (" << counts[0] - augmented << " train + "
            << augmented << " RU-augmented, " << counts[1] << " validation, " << counts[2] << " test)";
   if (!set.not_periodic.empty()) {
-    progress << "; left out " << set.not_periodic.size() << " that did not reach a limit cycle:";
+    progress << (spec.include_not_periodic ? "; including " : "; left out ") << set.not_periodic.size()
+             << " that did not reach a limit cycle:";
     for (long long i : set.not_periodic) progress << " " << i;
   }
   progress << "\n";
-  TrainReport report = fit_chambers(spec, set, progress, out_path + ".checkpoint");
+  TrainSpec mse_spec = spec;
+  mse_spec.relative_floor = 0.0;
+  TrainReport report = fit_chambers(mse_spec, set, progress, out_path + ".checkpoint");
+  if (spec.relative_floor > 0.0) {
+    TrainSpec relative_spec = spec;
+    relative_spec.adam_iterations = spec.relative_iterations;
+    progress << "train: relative fine-tuning (floor " << format_number(spec.relative_floor) << ")\n";
+    report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
+  }
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
     const double T = steps * set.model.dt;
-    TrainSpec round_spec = spec;
+    TrainSpec round_spec = spec.relative_floor > 0.0 ? spec : mse_spec;
     round_spec.adam_iterations = spec.closed_loop_iterations;
     // The closed-loop test errors before each round (progress only; the model file stores the final ones).
     auto test_errors = [&](const std::string& when) {
@@ -413,7 +433,8 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
                 {"closed_loop_trajectories",
                  std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented)},
                 {"validation_samples", std::to_string(counts[1])},
-                {"left_out_not_periodic", std::to_string(set.not_periodic.size())},
+                {spec.include_not_periodic ? "included_not_periodic" : "left_out_not_periodic",
+                 std::to_string(set.not_periodic.size())},
                 {"test_samples", std::to_string(counts[2])},
                 {"fit_wall_seconds", format_number(report.wall_seconds)}};
   std::string split_text;

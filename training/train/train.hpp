@@ -60,11 +60,22 @@ struct TrainSpec {
   /// targets from the FOM's own RU. 0 = none.
   int augment = 0;
   double augment_stretch = 0.3;
+  /// Relative fine-tuning: after the fit on the mean squared error of P̄, continue it for
+  /// relative_iterations Adam iterations on the squared error of (P̂ − P)/(P + relative_floor) (times
+  /// relative_floor², so the numbers stay comparable), which weighs the relaxed phases (P̄ → 0), where a
+  /// small absolute error is a large share of the wall stress. (Fitted from the start, this loss
+  /// falls into the trivial P̄ ≈ 0 minimum.) 0 = none.
+  double relative_floor = 0.0;
+  int relative_iterations = 100;
   /// Closed-loop rounds (DAgger, Ross, Gordon & Bagnell, AISTATS 2011): after the fit, run the
   /// emulator in closed loop on every training sample, add the FOM RU's response (ru_response.hpp)
   /// to the stretch history the emulator itself produced, and continue the fit from the current
   /// weights for closed_loop_iterations Adam iterations (L-BFGS as configured). Teacher forcing
   /// trains on the FOM's stretch histories only; these rounds train on the ones the loop visits.
+  /// Train also on ok samples whose FOM did not reach a limit cycle (their last beat; left out by
+  /// default). The shipped lumped model sets it: trained so before the alternans was found, it
+  /// measured better in closed loop than every fit without them (docs/emulators.md §7).
+  bool include_not_periodic = false;
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
   int checkpoint_every = 50;       ///< write MODEL.checkpoint every this many iterations (0 = never)

@@ -157,8 +157,12 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
     const bool has_val = vext.defined();
     const double dt = set.model.dt, tau = net.time_scale;
     Net n = nets[c];
+    // Squared error of P̄, optionally relative: (P̂ − P)/(P + floor) weighs the relaxed phases, where a
+    // small absolute error is a large share of the wall stress (TrainSpec::relative_floor).
     auto loss_of = [&](const Net& nn, const Tensor& e, const Tensor& t) {
-      return torch::mean(torch::square(rollout(nn, e, spec.warmup_beats, dt, tau) - t));
+      const Tensor d = rollout(nn, e, spec.warmup_beats, dt, tau) - t;
+      if (spec.relative_floor <= 0.0) return torch::mean(torch::square(d));
+      return torch::mean(torch::square(d / (t.abs() + spec.relative_floor))) * (spec.relative_floor * spec.relative_floor);
     };
     auto val_loss = [&](const Net& nn) {
       torch::NoGradGuard g;
