@@ -1,6 +1,7 @@
 #pragma once
 /// @file small_lu.hpp
-/// Dense LU factorisation with partial pivoting of a small row-major n×n matrix, and the solve,
+/// Dense LU factorisation with partial pivoting of a small row-major n×n matrix, the solve, and the
+/// Newton update with its stopping measure,
 /// for small Newton matrices: the lumped heart's partitioned scheme (n = 16 for the regulatory
 /// units, 12-14 for the circulation) and the circulation's fixed-step implicit schemes. Plain loops:
 /// at these sizes they beat a general library's dispatch.
@@ -49,6 +50,20 @@ inline void small_lu_solve(const double* a, const int* pivots, double* b, std::s
     for (std::size_t j = k + 1; j < n; ++j) s -= a[k * n + j] * b[j];
     b[k] = s / a[k * n + k];
   }
+}
+
+/// z += δ; returns the Newton stopping measure max_i |δ_i| / max(|z_i|, 1) of the updated z
+/// (relative for large entries, absolute for small ones), as both fixed-step Newton solvers use it;
+/// NaN when an entry of δ or z is not finite.
+inline double apply_newton_update(double* z, const double* delta, std::size_t n) {
+  double update = 0.0;
+  bool finite = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    z[i] += delta[i];
+    finite = finite && std::isfinite(z[i]);
+    update = std::fmax(update, std::fabs(delta[i]) / std::fmax(std::fabs(z[i]), 1.0));
+  }
+  return finite ? update : NAN;
 }
 
 }  // namespace heartemu

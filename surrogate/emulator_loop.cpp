@@ -239,11 +239,7 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
     if (!small_lu_factor(J_.data(), pivots_.data(), n)) break;
     for (double& f : F_) f = -f;
     small_lu_solve(J_.data(), pivots_.data(), F_.data(), n);
-    double update = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      x_[k] += F_[k];
-      update = std::max(update, std::fabs(F_[k]) / std::max(std::fabs(x_[k]), 1.0));
-    }
+    const double update = apply_newton_update(x_.data(), F_.data(), n);
     if (!std::isfinite(update)) break;
     const double rate = iteration > 0 ? update / previous_update : 1.0;
     converged = update < tolerance_ || (rate < 0.25 && rate / (1.0 - rate) * update < tolerance_);

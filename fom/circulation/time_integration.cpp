@@ -123,11 +123,7 @@ bool FixedStepper::implicit_solve(double t, double dt_full, double gamma, const 
       ++rhs_evaluations_;
       for (std::size_t i = 0; i < n; ++i) residual_[i] = -(z_[i] - history[i] - dt * f_[i]);
       small_lu_solve(jacobian_.data(), pivots_.data(), residual_.data(), n);
-      double update = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        z_[i] += residual_[i];
-        update = std::max(update, std::fabs(residual_[i]) / std::max(std::fabs(z_[i]), 1.0));
-      }
+      const double update = apply_newton_update(z_.data(), residual_.data(), n);
       if (!std::isfinite(update)) break;
       if (update < newton_tolerance_) {
         y = z_;
