@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -450,6 +451,9 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     std::vector<surrogate::RunPair> pairs;
     for (std::size_t i = 0; i < set.split.size(); ++i) {
       if (set.split[i] != which || set.sample_index[i] < 0) continue;  // dataset samples only
+      if (std::find(set.not_periodic.begin(), set.not_periodic.end(), set.sample_index[i]) != set.not_periodic.end()) {
+        continue;  // included in training (include_not_periodic), but no limit-cycle biomarkers
+      }
       try {
         pairs.push_back(surrogate::emulate_sample(emulator, set.overrides[i], set.biomarkers[i], ColumnTable{},
                                                   "sample " + std::to_string(set.sample_index[i])));
