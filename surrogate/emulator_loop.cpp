@@ -99,13 +99,12 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
   const auto& d = network.description();
   const std::string why = unsupported_reason(d, chambers);
   if (!why.empty()) throw std::invalid_argument("EmulatorLoopStepper: " + why);
-  std::vector<int> x_of_y(network.n_states(), -1);
+  // The circulation unknowns x (index into y for each): node states in node order, then inertial flows.
   auto unknown = [&](const std::string& state) {
     const int i = network.state_index(state);
     if (i < 0) throw std::logic_error("EmulatorLoopStepper: no state " + state);
-    x_of_y[i] = static_cast<int>(unknowns_.size());
     unknowns_.push_back(i);
-    return x_of_y[i];
+    return static_cast<int>(unknowns_.size()) - 1;
   };
   nodes_.resize(d.nodes.size());
   slot_.assign(chambers.size(), -1);
@@ -116,7 +115,6 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
       const auto it = std::find(chambers.begin(), chambers.end(), d.nodes[i].name);
       Chamber c;
       c.wall = walls[static_cast<std::size_t>(it - chambers.begin())];
-      c.node = static_cast<int>(i);
       n.state = unknown("V_" + d.nodes[i].name);
       c.V = unknowns_.back();  // index into y
       c.mu0 = network.state_index(d.nodes[i].name + ".mu0");

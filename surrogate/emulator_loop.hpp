@@ -64,7 +64,6 @@ class EmulatorLoopStepper {
  private:
   struct Chamber {
     ChamberWall wall;
-    int node = -1;
     int V = -1, mu0 = -1, mu1 = -1;  ///< indices into y
     double P = 0.0;
   };
