@@ -335,10 +335,8 @@ int emulator_compare(const CompareCommandOptions& o, std::ostream& out, std::ost
     const bool a_is_model = std::filesystem::is_regular_file(o.a);
     if (a_is_model) {
       const surrogate::Emulator emulator(surrogate::load_model(o.a));
-      std::vector<std::string> not_periodic;
-      cmp = surrogate::compare_pairs(surrogate::model_vs_dataset(emulator, o.b, o.test_split, &not_periodic));
-      cmp.left_out = not_periodic;
-      for (const auto& label : not_periodic) {
+      cmp = surrogate::compare_with_dataset(emulator, o.b, o.test_split);
+      for (const auto& label : cmp.left_out) {
         err << "heartemu: warning: " << label << " left out: the FOM did not reach a limit cycle\n";
       }
       title = "heartemu compare — emulator " + o.a + " vs dataset " + o.b;

@@ -103,8 +103,7 @@ RunPair emulate_sample(const Emulator& emulator, const std::vector<std::string>&
   return p;
 }
 
-std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only,
-                                      std::vector<std::string>* not_periodic) {
+Comparison compare_with_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only) {
   training::DatasetPaths paths{dataset};
   const training::DatasetIdentity id = training::read_identity(paths.identity());
   const auto& m = emulator.model();
@@ -121,12 +120,13 @@ std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::strin
     if (only.empty()) throw InputError(m.name + ": the model has no test split (test_fraction = 0)");
   }
   std::vector<RunPair> pairs;
+  std::vector<std::string> not_periodic;
   for (const auto& [index, entry] : training::read_all_manifests(paths)) {
     if (entry.status != training::kStatusOk) continue;
     if (test_split_only && std::find(only.begin(), only.end(), index) == only.end()) continue;
     const training::SampleData s = training::read_sample(dataset + "/" + entry.file, true);
     if (!training::reached_limit_cycle(s)) {
-      if (not_periodic) not_periodic->push_back(id.design_name + " sample " + std::to_string(index));
+      not_periodic.push_back(id.design_name + " sample " + std::to_string(index));
       continue;
     }
     try {
@@ -142,7 +142,9 @@ std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::strin
     }
   }
   if (pairs.empty()) throw InputError(dataset + ": no ok samples (that reached a limit cycle) to compare with");
-  return pairs;
+  Comparison c = compare_pairs(pairs);
+  c.left_out = std::move(not_periodic);
+  return c;
 }
 
 Comparison compare_pairs(const std::vector<RunPair>& pairs) {

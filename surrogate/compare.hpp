@@ -47,11 +47,10 @@ RunPair emulate_sample(const Emulator& emulator, const std::vector<std::string>&
                        const std::map<std::string, double>& fom_biomarkers, const ColumnTable& fom_series,
                        const std::string& label);
 /// Every ok sample of a dataset (or, with `test_split_only` and the model's own training dataset,
-/// only the samples its training held out as test split), emulated and paired with the FOM.
-/// `not_periodic` (optional) receives the labels of the ok samples left out because the FOM did not
-/// reach a limit cycle (their last beat is one of several: no biomarkers to compare with).
-std::vector<RunPair> model_vs_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only,
-                                      std::vector<std::string>* not_periodic = nullptr);
+/// only the samples its training held out as test split), emulated and compared with the FOM
+/// (compare_pairs); `left_out` names the samples whose FOM did not reach a limit cycle (their last
+/// beat is one of several: no biomarkers to compare with).
+Comparison compare_with_dataset(const Emulator& emulator, const std::string& dataset, bool test_split_only);
 
 Comparison compare_pairs(const std::vector<RunPair>& pairs);
 /// "<biomarker>.mean_rel", ".max_rel", "trace.<column>.max_rel", ... into `into`.

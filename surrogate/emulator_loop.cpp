@@ -8,27 +8,6 @@
 
 namespace heartemu::surrogate {
 
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kLn10 = 2.30258509299404568402;
-
-/// Valve resistance R(dp) and dR/d(dp) (circulation::valve_resistance, differentiated).
-void valve_resistance_derivative(circulation::ValveLaw law, double log_min, double log_max, double dp, double& R,
-                                 double& dR) {
-  if (law == circulation::ValveLaw::ideal) {
-    R = std::pow(10.0, dp >= 0.0 ? log_min : log_max);
-    dR = 0.0;
-    return;
-  }
-  const double s = 100.0 * kPi * dp;
-  const double h = 0.5 - std::atan(s) / kPi;  // H(−dp)
-  R = std::exp(kLn10 * (log_min + (log_max - log_min) * h));
-  dR = R * kLn10 * (log_max - log_min) * (-100.0 / (1.0 + s * s));
-}
-
-}  // namespace
-
 ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, double V, double P, double g, double h_V,
                                                       double h_mu0, double h_mu1) {
   const auto& geo = w.geometry;
@@ -137,8 +116,7 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
     br.R = p.branches[b].R;
     br.L = p.branches[b].L;
     br.R_series = nodes_[br.to].kind == circulation::NodeKind::compliance ? nodes_[br.to].R_upstream : 0.0;
-    br.log_R_min = std::log10(p.branches[b].valve.R_min);
-    br.log_R_max = std::log10(p.branches[b].valve.R_max);
+    br.valve = circulation::ValveLogResistances(p.branches[b].valve);
     if (br.L > 0.0) br.state = unknown("Q_" + d.branches[b].name);
     branches_.push_back(br);
   }
@@ -177,7 +155,7 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
     double Rt = br.R + br.R_series, dR = 0.0;
     if (br.kind == circulation::BranchKind::valve) {
       double Rv;
-      valve_resistance_derivative(valve_law_, br.log_R_min, br.log_R_max, dp, Rv, dR);
+      circulation::valve_resistance_and_slope(br.valve, valve_law_, dp, Rv, dR);
       Rt = Rv + br.R_series;
     }
     const int sf = nodes_[br.from].state, st = nodes_[br.to].state;

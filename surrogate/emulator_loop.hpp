@@ -78,7 +78,7 @@ class EmulatorLoopStepper {
     int from = -1, to = -1;  ///< node indices
     int state = -1;          ///< into x (inertial branches)
     double R = 0.0, L = 0.0, R_series = 0.0;
-    double log_R_min = 0.0, log_R_max = 0.0;  ///< valves, log10
+    circulation::ValveLogResistances valve{circulation::ValveParameters{}};
   };
   /// F(x) = x − h − g f(x) and J = I − g ∂f/∂x at x (n×n row-major).
   void residual_and_jacobian(const double* x, double g, const double* h_full);

@@ -145,8 +145,11 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     }
     if (!loop) {
       stepper.step(t, dt, y);
-    } else if (y_before = y; !loop->step(dt, y)) {
-      stepper.reset();  // implicit Euler, substepped as needed
+      return;
+    }
+    y_before = y;
+    if (!loop->step(dt, y)) {  // y unchanged: the generic stepper takes this step
+      stepper.reset();         // implicit Euler, substepped as needed
       stepper.step(t, dt, y);
       loop->accept_external_step(y_before, dt);
     }

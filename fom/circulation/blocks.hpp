@@ -74,4 +74,26 @@ inline double valve_resistance(const ValveParameters& v, ValveLaw law, double dp
   return std::pow(10.0, log_min + (log_max - log_min) * h);
 }
 
+/// log10 R_min, log10 R_max of a valve, precomputed for solvers that evaluate R and its slope often.
+struct ValveLogResistances {
+  double log_min = 0.0;
+  double log_max = 0.0;
+  explicit ValveLogResistances(const ValveParameters& v) : log_min(std::log10(v.R_min)), log_max(std::log10(v.R_max)) {}
+};
+
+/// valve_resistance and its slope dR/d(dp) (ideal law: 0), for Newton solvers with an exact Jacobian.
+inline void valve_resistance_and_slope(const ValveLogResistances& v, ValveLaw law, double dp, double& R, double& dR) {
+  constexpr double pi = 3.14159265358979323846;
+  constexpr double ln10 = 2.30258509299404568402;
+  if (law == ValveLaw::ideal) {
+    R = std::pow(10.0, dp >= 0.0 ? v.log_min : v.log_max);
+    dR = 0.0;
+    return;
+  }
+  const double s = 100.0 * pi * dp;
+  const double h = 0.5 - std::atan(s) / pi;  // H(−dp)
+  R = std::exp(ln10 * (v.log_min + (v.log_max - v.log_min) * h));
+  dR = R * ln10 * (v.log_max - v.log_min) * (-100.0 / (1.0 + s * s));
+}
+
 }  // namespace heartemu::circulation

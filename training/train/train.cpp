@@ -72,16 +72,14 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.include_not_periodic = t["include_not_periodic"].value_or(s.include_not_periodic);
   s.closed_loop_rounds = t["closed_loop_rounds"].value_or(s.closed_loop_rounds);
   s.closed_loop_iterations = t["closed_loop_iterations"].value_or(s.closed_loop_iterations);
-  if (s.closed_loop_rounds < 0 || s.closed_loop_iterations < 1) {
-    throw InputError(label + ": [training] closed_loop_rounds >= 0 and closed_loop_iterations >= 1");
-  }
   s.threads = t["threads"].value_or(s.threads);
   s.augment = t["augment"].value_or(s.augment);
   s.augment_stretch = t["augment_stretch"].value_or(s.augment_stretch);
   s.relative_floor = t["relative_floor"].value_or(s.relative_floor);
   s.relative_iterations = t["relative_iterations"].value_or(s.relative_iterations);
-  if (s.relative_floor < 0.0 || s.relative_iterations < 1) {
-    throw InputError(label + ": [training] relative_floor >= 0 and relative_iterations >= 1");
+  if (s.closed_loop_rounds < 0 || s.closed_loop_iterations < 1 || s.relative_floor < 0.0 || s.relative_iterations < 1) {
+    throw InputError(label + ": [training] closed_loop_rounds >= 0, closed_loop_iterations >= 1, relative_floor >= 0, "
+                             "relative_iterations >= 1");
   }
   const toml::table* chambers = tbl["chambers"].as_table();
   if (!chambers || chambers->empty()) throw InputError(label + ": [chambers.<X>] tables are required");
@@ -119,9 +117,30 @@ TrainSpec load_train_spec(const std::string& path) { return parse_train_spec(rea
 
 namespace {
 
+/// Appends to `tr` the trajectory of chamber c under the stretch history λ (one beat, steps = λ.size()):
+/// the network inputs and, as target, the FOM RU's response to it (ru_response.hpp).
+void append_ru_trajectory(ChamberTrajectories& tr, const surrogate::ChamberNet& net, const surrogate::EmulatedCase& ec,
+                          std::size_t c, const std::vector<double>& lambda, double dt, double T) {
+  const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], lambda, dt, 3);
+  std::vector<double> u(net.input_size());
+  for (std::size_t k = 0; k < lambda.size(); ++k) {
+    surrogate::chamber_inputs(net, ec.queries[c], static_cast<double>(k) * dt, T, lambda[k], u.data());
+    tr.exogenous.insert(tr.exogenous.end(), u.begin() + net.latent, u.end());
+    tr.target.push_back(P[k]);
+  }
+}
+
+/// The bookkeeping of an added (not dataset) trajectory set: split, no sample index, no biomarkers.
+void append_added_entry(TrainingSet& set, int split, const std::vector<std::string>& overrides) {
+  set.split.push_back(split);
+  set.sample_index.push_back(-1);
+  set.overrides.push_back(overrides);
+  set.biomarkers.emplace_back();
+}
+
 /// Appends spec.augment RU-response trajectories per training sample (train.hpp, ru_response.hpp).
 void augment_training_set(const TrainSpec& spec, TrainingSet& set,
-                          const std::vector<std::vector<std::vector<double>>>& lambdas, int steps, double T) {
+                          const std::vector<std::vector<std::vector<double>>>& lambdas, double T) {
   if (spec.augment <= 0) return;
   const surrogate::EmulatorModel& m = set.model;
   std::vector<std::size_t> train;
@@ -149,22 +168,12 @@ void augment_training_set(const TrainSpec& spec, TrainingSet& set,
         const double scale = 1.0 + spec.augment_stretch * (2.0 * U(rng) - 1.0), shift = 0.02 * (2.0 * U(rng) - 1.0);
         std::vector<double> l(l0.size());
         for (std::size_t k = 0; k < l.size(); ++k) l[k] = mean + scale * (l0[k] - mean) + shift;
-        const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], l, m.dt, 3);
-        std::vector<double> u(net.input_size());
-        for (int k = 0; k < steps; ++k) {
-          surrogate::chamber_inputs(net, ec.queries[c], k * m.dt, T, l[k], u.data());
-          tr.exogenous.insert(tr.exogenous.end(), u.begin() + net.latent, u.end());
-          tr.target.push_back(P[k]);
-        }
+        append_ru_trajectory(tr, net, ec, c, l, m.dt, T);
       }
-      set.split.push_back(0);
-      set.sample_index.push_back(-1);  // augmented: no dataset sample
-      set.overrides.push_back(overrides);
-      set.biomarkers.emplace_back();
+      append_added_entry(set, 0, overrides);
     }
   }
 }
-
 
 /// One closed-loop round's trajectories (TrainSpec::closed_loop_rounds): per training and validation sample, the
 /// emulator's own limit-cycle stretch history of each chamber and the FOM RU's response to it.
@@ -189,23 +198,14 @@ int add_closed_loop_trajectories(TrainingSet& set, int steps, double T) {
       const surrogate::ChamberNet& net = m.chambers[c];
       const std::vector<double>& column = r.last_beat.column("lambda_" + net.name);
       const std::vector<double> lambda(column.begin(), column.begin() + steps);  // t = k dt, k < steps
-      const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], lambda, m.dt, 3);
-      ChamberTrajectories& tr = set.chambers[c];
-      std::vector<double> u(net.input_size());
-      for (int k = 0; k < steps; ++k) {
-        surrogate::chamber_inputs(net, ec.queries[c], k * m.dt, T, lambda[k], u.data());
-        tr.exogenous.insert(tr.exogenous.end(), u.begin() + net.latent, u.end());
-        tr.target.push_back(P[k]);
-      }
+      append_ru_trajectory(set.chambers[c], net, ec, c, lambda, m.dt, T);
     }
-    set.split.push_back(set.split[s]);
-    set.sample_index.push_back(-1);  // not a dataset sample
-    set.overrides.push_back(set.overrides[s]);
-    set.biomarkers.emplace_back();
+    append_added_entry(set, set.split[s], set.overrides[s]);
     ++added;
   }
   return added;
 }
+
 }  // namespace
 
 TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset_dir) {
@@ -374,7 +374,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     set.chambers.push_back(std::move(tr));
     lambdas.push_back(std::move(lambda));
   }
-  augment_training_set(spec, set, lambdas, steps, T);
+  augment_training_set(spec, set, lambdas, T);
   return set;
 }
 
@@ -410,10 +410,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     // The closed-loop test errors before each round (progress only; the model file stores the final ones).
     auto test_errors = [&](const std::string& when) {
       if (test_dataset.empty()) return;
-      const surrogate::Emulator e(set.model);
-      std::vector<std::string> not_periodic;
-      auto cmp = surrogate::compare_pairs(surrogate::model_vs_dataset(e, test_dataset, false, &not_periodic));
-      cmp.left_out = not_periodic;
+      const auto cmp = surrogate::compare_with_dataset(surrogate::Emulator(set.model), test_dataset, false);
       progress << "train: closed-loop test " << when << ": " << surrogate::summary_line(cmp) << "\n";
     };
     for (int round = 1; round <= spec.closed_loop_rounds; ++round) {
@@ -471,10 +468,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
              << surrogate::summary_line(cmp) << "\n";
   }
   if (!test_dataset.empty()) {
-    std::vector<std::string> not_periodic;
-    const auto pairs = surrogate::model_vs_dataset(emulator, test_dataset, false, &not_periodic);
-    auto cmp = surrogate::compare_pairs(pairs);
-    cmp.left_out = not_periodic;
+    const auto cmp = surrogate::compare_with_dataset(emulator, test_dataset, false);
     surrogate::store_errors(cmp, m.errors["test"]);
     m.dataset["test_path"] = test_dataset;
     m.dataset["test_design_sha256"] = read_identity(DatasetPaths{test_dataset}.identity()).design_sha256;

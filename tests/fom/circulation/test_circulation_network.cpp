@@ -52,6 +52,22 @@ TEST(ValveResistance, SmoothLawLimitsAndMidpoint) {
   EXPECT_EQ(valve_resistance(v, ValveLaw::ideal, -1e-12), v.R_max);
 }
 
+TEST(ValveResistance, SlopeIsTheDerivativeOfTheLaw) {
+  const ValveParameters v{0.0075, 75006.2};
+  const ValveLogResistances logs(v);
+  for (double dp : {-0.05, -0.003, 0.0, 0.002, 0.04, 3.0}) {
+    double R, dR;
+    valve_resistance_and_slope(logs, ValveLaw::smooth, dp, R, dR);
+    EXPECT_NEAR(R, valve_resistance(v, ValveLaw::smooth, dp), 1e-12 * R) << dp;
+    const double e = 1e-7;
+    const double fd = (valve_resistance(v, ValveLaw::smooth, dp + e) - valve_resistance(v, ValveLaw::smooth, dp - e)) / (2 * e);
+    EXPECT_NEAR(dR, fd, 1e-5 * std::abs(fd) + 1e-9) << dp;
+    valve_resistance_and_slope(logs, ValveLaw::ideal, dp, R, dR);
+    EXPECT_NEAR(R, valve_resistance(v, ValveLaw::ideal, dp), 1e-12 * R) << dp;
+    EXPECT_EQ(dR, 0.0);
+  }
+}
+
 TEST(ClosedLoop, HasTheTwelveStatesOfRegazzoni2022) {
   auto s = testing::setup_from_case("");
   const Network n = build_network(s.description, s.parameters);
