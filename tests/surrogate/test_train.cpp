@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/errors.hpp"
 #include "fom/lumped/one_fibre.hpp"
@@ -173,4 +175,57 @@ TEST(Train, ClosedLoopRoundsContinueTheFitOnTheEmulatorsOwnTrajectories) {
   auto bad = std::string(kSpec) + "closed_loop_iterations = 0\n";
   EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "relative_floor = -0.1\n", "toy.toml"), heartemu::InputError);
+}
+
+// The biomarker term (TrainSpec::biomarker_weight, permissivity_sensitivity.hpp): the sensitivities
+// are measured once per dataset sample, kept beside the model and reused; their LV profile has the
+// physical sign and shape (more LV permissivity → smaller ESV_LV, most of all in the first half of
+// the beat, which holds the LV's filling: docs/emulators.md §7); initial_weights restarts from a fit.
+TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceAndInitialWeightsRestartAFit) {
+  auto spec = training::parse_train_spec(std::string(kSpec) +
+                                             "biomarker_weight = 1.0\nbiomarker_iterations = 2\n"
+                                             "sensitivity_windows = 2\nsensitivity_chambers = [\"LV\"]\nthreads = 2\n",
+                                         "toy.toml");
+  const auto dir = std::filesystem::temp_directory_path() / ("heartemu_toy_bm_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "m.json").string();
+  std::ostringstream log;
+  const auto m = training::train_emulator(spec, dataset(), out, "", log);
+  EXPECT_NE(log.str().find("permissivity sensitivities of 4 samples"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("biomarker fine-tuning"), std::string::npos) << log.str();
+  std::ifstream cache(out + ".sensitivity.csv");
+  std::string key, row;
+  ASSERT_TRUE(std::getline(cache, key));
+  EXPECT_NE(key.find("windows 2"), std::string::npos) << key;
+  int rows = 0;
+  while (std::getline(cache, row)) {
+    ++rows;
+    std::vector<double> g;
+    std::istringstream ls(row);
+    double v = 0.0;
+    char comma = 0;
+    ls >> v;  // the sample index
+    while (ls >> comma >> v) g.push_back(v);
+    ASSERT_EQ(g.size(), 8u * 2u);  // the 8 default biomarkers × 2 windows
+    const double first = g[1 * 2 + 0], second = g[1 * 2 + 1];  // ESV_LV
+    EXPECT_LT(first, 0.0) << row;
+    EXPECT_LT(second, 0.0) << row;
+    EXPECT_GT(std::abs(first), 10.0 * std::abs(second)) << row;
+  }
+  EXPECT_EQ(rows, 4);
+  // Same dataset and options: the kept sensitivities are reused.
+  std::ostringstream again;
+  training::train_emulator(spec, dataset(), out, "", again);
+  EXPECT_EQ(again.str().find("permissivity sensitivities of"), std::string::npos) << again.str();
+  // A fit of no iterations from these weights returns them unchanged.
+  auto restart = training::parse_train_spec(std::string(kSpec) + "initial_weights = \"" + out + "\"\n", "toy.toml");
+  restart.adam_iterations = 0;
+  restart.lbfgs_iterations = 0;
+  const auto r = training::train_emulator(restart, dataset(), (dir / "r.json").string(), "", log);
+  for (std::size_t c = 0; c < m.chambers.size(); ++c) EXPECT_EQ(r.chambers[c].layers[0].W, m.chambers[c].layers[0].W);
+  auto other = training::parse_train_spec(std::string(kSpec) + "initial_weights = \"" + (dir / "none.json").string() + "\"\n", "toy.toml");
+  EXPECT_ANY_THROW(training::train_emulator(other, dataset(), (dir / "x.json").string(), "", log));
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_weight = -1.0\n", "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "sensitivity_windows = 0\n", "toy.toml"), heartemu::InputError);
 }

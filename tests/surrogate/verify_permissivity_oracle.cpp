@@ -2,7 +2,7 @@
 // one-fibre wall, the live 0D circulation, the emulator's staggered implicit-Euler scheme) driven by
 // a perfect "network": the FOM's own 16 regulatory-unit states of every segment, integrated alongside
 // by BDF2 at the emulator's step (as the FOM's partitioned scheme) from the calcium drive of the
-// live stretch. The differences to the FOM's biomarkers are the error of the emulator's structure
+// live stretch (training/train/ru_oracle.hpp). The differences to the FOM's biomarkers are the error of the emulator's structure
 // and time scheme alone, with no learning: the budget the network's error adds to.
 // Samples: tests/surrogate/data/lumped_emulator_live0d (column E with R_AR_SYS / C_AR_SYS at ±20 %).
 #include <gtest/gtest.h>
@@ -12,50 +12,14 @@
 #include <filesystem>
 #include <cstdlib>
 
-#include "fom/lumped/ru_implicit.hpp"
 #include "surrogate/emulator_run.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "synthetic_model.hpp"
 #include "training/sample_file.hpp"
+#include "training/train/permissivity_sensitivity.hpp"
+#include "training/train/ru_oracle.hpp"
 
 using namespace heartemu;
-
-namespace {
-
-/// The FOM's RU of every segment of every chamber (lumped::RuSegmentStepper, BDF2 at dt), stepped
-/// online from the live stretch.
-struct RuOracle {
-  struct Chamber {
-    cell::Rdq20Parameters p;
-    std::shared_ptr<const lumped::PeriodicCalcium> calcium;
-    std::vector<double> times;
-    std::vector<lumped::RuSegmentStepper> segments;
-  };
-  std::vector<Chamber> chambers;
-  double dt = 1e-3;
-  RuOracle(const surrogate::EmulatedCase& ec, double dt_) : dt(dt_) {
-    for (std::size_t c = 0; c < ec.walls.size(); ++c) {
-      chambers.push_back({ec.walls[c].rdq20, ec.queries[c].calcium, ec.queries[c].segment_times, {}});
-    }
-  }
-  double operator()(std::size_t c, double t, double lambda) {
-    Chamber& ch = chambers[c];
-    const double SL = ch.p.SL0 * lambda;
-    double P = 0.0;
-    for (std::size_t i = 0; i < ch.times.size(); ++i) {
-      const double ca = (*ch.calcium)(t - ch.times[i]);
-      if (t == 0.0) {
-        ch.segments.emplace_back(ch.p, ca, SL);
-      } else {
-        ch.segments[i].step(dt, cell::rdq20_calcium_binding_rate(SL, ch.p) * ca);
-      }
-      P += ch.segments[i].permissivity();
-    }
-    return P / static_cast<double>(ch.times.size());
-  }
-};
-
-}  // namespace
 
 TEST(PermissivityOracle, FomRegulatoryUnitsThroughTheExactCrossbridgesReproduceTheFom) {
   // HEARTEMU_ORACLE_SAMPLES=DATASET/samples/ checks another dataset of the lumped_emulator designs
@@ -76,7 +40,7 @@ TEST(PermissivityOracle, FomRegulatoryUnitsThroughTheExactCrossbridgesReproduceT
     }
     const auto sample = training::read_sample(dir + name, true);
     surrogate::QueryOptions o;
-    RuOracle oracle(surrogate::emulated_case(emulator.model(), sample.record.overrides), emulator.model().dt);
+    training::RuPermissivityOracle oracle(surrogate::emulated_case(emulator.model(), sample.record.overrides), emulator.model().dt);
     // HEARTEMU_ORACLE_LV_GAIN=g multiplies the LV's P̄ by g (a sensitivity probe: how a learned gain
     // error maps to the biomarkers; docs/emulators.md §7).
     const double gain = std::getenv("HEARTEMU_ORACLE_LV_GAIN") ? std::atof(std::getenv("HEARTEMU_ORACLE_LV_GAIN")) : 1.0;
@@ -100,3 +64,42 @@ TEST(PermissivityOracle, FomRegulatoryUnitsThroughTheExactCrossbridgesReproduceT
   EXPECT_LT(worst_flow, 0.005);
 }
 
+
+// The first-order model behind the biomarker term of the training loss (TrainSpec::biomarker_weight):
+// a permissivity error that is constant over each window of the beat changes each biomarker at the
+// limit cycle by Σ_j g_j δ_j (relative), with g from permissivity_sensitivity. Checked against the
+// closed loop run with that error, at column E (live-0D sample 0), for the LV, with 4 windows.
+TEST(PermissivitySensitivity, PredictsTheClosedLoopAnswerToAWindowedPermissivityError) {
+  const std::string path = std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d/samples/sample_000000.h5";
+  const auto sample = training::read_sample(path, false);
+  const surrogate::Emulator emulator(surrogate::synthetic::synthetic_model());
+  training::SensitivityOptions o;
+  o.windows = 4;
+  o.chambers = {"LV"};
+  o.biomarkers = {"EDV_LV", "ESV_LV", "pmax_LV", "Qmax_AV"};
+  const auto g = training::permissivity_sensitivity(emulator, sample.record.overrides, o);
+  ASSERT_TRUE(g.ok());
+  const int lv = 0;  // the synthetic model's chamber order: LV RV LA RA
+  ASSERT_EQ(emulator.model().chambers[lv].name, "LV");
+  // The error: one value per window, of both signs and unequal sizes (absolute P̄).
+  const std::vector<double> delta = {1.5e-3, -1.0e-3, 0.5e-3, 2.0e-3};
+  const auto ov = training::sensitivity_overrides(sample.record.overrides, o);
+  const int steps = 800;
+  training::RuPermissivityOracle cold(surrogate::emulated_case(emulator.model(), ov), emulator.model().dt);
+  const auto first = training::perturbed_oracle_query(emulator, ov, cold, -1, [](int) { return 0.0; }, {});
+  ASSERT_TRUE(first.converged);
+  training::RuPermissivityOracle reference_oracle = cold, perturbed_oracle = cold;
+  const auto reference = training::perturbed_oracle_query(emulator, ov, reference_oracle, -1, [](int) { return 0.0; }, first.final_state);
+  const auto perturbed = training::perturbed_oracle_query(
+      emulator, ov, perturbed_oracle, lv, [&](int k) { return delta[training::sensitivity_window(k, steps, 4)]; },
+      first.final_state);
+  ASSERT_TRUE(perturbed.converged);
+  for (std::size_t b = 0; b < o.biomarkers.size(); ++b) {
+    double predicted = 0.0;
+    for (int j = 0; j < 4; ++j) predicted += g.g[b * 4 + j] * delta[j];
+    const double b0 = reference.biomarkers.at(o.biomarkers[b]);
+    const double actual = (perturbed.biomarkers.at(o.biomarkers[b]) - b0) / b0;
+    std::printf("%-8s predicted %+.5f actual %+.5f\n", o.biomarkers[b].c_str(), predicted, actual);
+    EXPECT_NEAR(predicted, actual, 0.05 * std::abs(actual) + 2e-5) << o.biomarkers[b];
+  }
+}

@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "core/errors.hpp"
 #include "core/text_file.hpp"
@@ -18,6 +20,7 @@
 #include "surrogate/emulator_setup.hpp"
 #include "training/dataset.hpp"
 #include "training/sample_file.hpp"
+#include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/ru_response.hpp"
 
 namespace heartemu::training {
@@ -77,6 +80,19 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.augment_stretch = t["augment_stretch"].value_or(s.augment_stretch);
   s.relative_floor = t["relative_floor"].value_or(s.relative_floor);
   s.relative_iterations = t["relative_iterations"].value_or(s.relative_iterations);
+  s.biomarker_weight = t["biomarker_weight"].value_or(s.biomarker_weight);
+  s.biomarker_iterations = t["biomarker_iterations"].value_or(s.biomarker_iterations);
+  s.biomarker_learning_rate = t["biomarker_learning_rate"].value_or(s.biomarker_learning_rate);
+  s.initial_weights = t["initial_weights"].value_or(s.initial_weights);
+  s.sensitivity_windows = t["sensitivity_windows"].value_or(s.sensitivity_windows);
+  if (const auto* a = t["sensitivity_chambers"].as_array()) {
+    s.sensitivity_chambers.clear();
+    for (const auto& v : *a) s.sensitivity_chambers.push_back(v.value_or(std::string()));
+  }
+  if (s.biomarker_weight < 0.0 || s.sensitivity_windows < 1 || s.biomarker_iterations < 0 || s.biomarker_learning_rate <= 0.0) {
+    throw InputError(label + ": [training] biomarker_weight >= 0, biomarker_iterations >= 0, biomarker_learning_rate > 0 "
+                             "and sensitivity_windows >= 1");
+  }
   if (s.closed_loop_rounds < 0 || s.closed_loop_iterations < 1 || s.relative_floor < 0.0 || s.relative_iterations < 1) {
     throw InputError(label + ": [training] closed_loop_rounds >= 0, closed_loop_iterations >= 1, relative_floor >= 0, "
                              "relative_iterations >= 1");
@@ -378,6 +394,126 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
   return set;
 }
 
+namespace {
+
+/// TrainSpec::initial_weights: the chamber weights of another model file, checked against this set's chambers.
+void start_from_weights(TrainingSet& set, const std::string& path) {
+  const surrogate::EmulatorModel from = surrogate::load_model(path);
+  for (auto& net : set.model.chambers) {
+    const auto it = std::find_if(from.chambers.begin(), from.chambers.end(), [&](const auto& c) { return c.name == net.name; });
+    if (it == from.chambers.end() || it->input_size() != net.input_size() || it->latent != net.latent ||
+        it->drive_scale != net.drive_scale || it->layers.empty()) {
+      throw InputError("[training] initial_weights = " + path + ": chamber " + net.name +
+                       " is missing or has other inputs, latent size or drive scale than this spec and dataset");
+    }
+    net.layers = it->layers;
+  }
+}
+
+/// The first line of MODEL.sensitivity.csv: what the stored sensitivities were measured for.
+std::string sensitivity_key(const TrainingSet& set, const SensitivityOptions& o) {
+  std::string key = "# heartemu permissivity sensitivities v1; design " + set.model.dataset.at("design_sha256") + "; case " +
+                    set.model.dataset.at("case_sha256") + "; dt " + format_number(set.model.dt) + "; windows " +
+                    std::to_string(o.windows) + "; step " + format_number(o.step) + "; tolerance " +
+                    format_number(o.cycle_tolerance) + "; chambers";
+  for (const auto& c : o.chambers) key += " " + c;
+  key += "; biomarkers";
+  for (const auto& b : o.biomarkers) key += " " + b;
+  return key;
+}
+
+/// Fills ChamberTrajectories::sensitivity of the spec's sensitivity chambers (TrainSpec::biomarker_weight):
+/// measured for the training and validation samples that reached a limit cycle, or read back from
+/// `cache` when it holds them for the same dataset and options; written there after measuring.
+void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::string& cache, std::ostream& progress) {
+  SensitivityOptions o;
+  o.windows = spec.sensitivity_windows;
+  o.chambers = spec.sensitivity_chambers;
+  const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
+  const std::string key = sensitivity_key(set, o);
+  std::map<long long, std::vector<double>> rows;  // dataset index -> [chamber][biomarker][window]
+  {
+    std::ifstream in(cache);
+    std::string line;
+    if (in && std::getline(in, line) && line == key) {
+      while (std::getline(in, line)) {
+        std::istringstream ls(line);
+        long long index = 0;
+        char comma = 0;
+        ls >> index;
+        std::vector<double> g;
+        double v = 0.0;
+        while (ls >> comma >> v) g.push_back(v);
+        if (g.size() == o.chambers.size() * per_chamber) rows[index] = std::move(g);
+      }
+    }
+  }
+  std::vector<std::size_t> todo;
+  for (std::size_t s = 0; s < set.split.size(); ++s) {
+    const long long index = set.sample_index[s];
+    if (index < 0 || set.split[s] == 2 || rows.count(index)) continue;
+    if (std::find(set.not_periodic.begin(), set.not_periodic.end(), index) != set.not_periodic.end()) continue;
+    todo.push_back(s);
+  }
+  if (!todo.empty()) {
+    progress << "train: permissivity sensitivities of " << todo.size() << " samples (" << 1 + 1 + o.chambers.size() * J
+             << " RU-oracle runs each; kept in " << cache << ")\n" << std::flush;
+    std::mutex mutex;
+    std::size_t next = 0, done = 0;
+    auto work = [&]() {
+      const surrogate::Emulator emulator(set.model);
+      for (;;) {
+        std::size_t s = 0;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (next == todo.size()) return;
+          s = todo[next++];
+        }
+        PermissivitySensitivity r;
+        try {
+          r = permissivity_sensitivity(emulator, set.overrides[s], o);
+        } catch (const SolverError&) {
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        progress << "train: sensitivities " << done << "/" << todo.size() << ": sample " << set.sample_index[s]
+                 << (r.ok() ? " (" + std::to_string(r.base_beats) + " beats to the limit cycle, " +
+                                  format_number(r.wall_seconds) + " s)"
+                            : " has no oracle limit cycle: no biomarker term")
+                 << "\n" << std::flush;
+        rows[set.sample_index[s]] = r.ok() ? r.g : std::vector<double>(o.chambers.size() * per_chamber, 0.0);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::max(1, spec.threads); ++t) pool.emplace_back(work);
+    for (auto& th : pool) th.join();
+    std::ofstream out(cache);
+    out << key << "\n";
+    out.precision(17);
+    for (const auto& [index, g] : rows) {
+      out << index;
+      for (double v : g) out << "," << v;
+      out << "\n";
+    }
+  }
+  for (std::size_t ci = 0; ci < o.chambers.size(); ++ci) {
+    const auto it = std::find_if(set.model.chambers.begin(), set.model.chambers.end(),
+                                 [&](const auto& c) { return c.name == o.chambers[ci]; });
+    ChamberTrajectories& tr = set.chambers[static_cast<std::size_t>(it - set.model.chambers.begin())];
+    tr.sensitivity_biomarkers = static_cast<int>(nb);
+    tr.sensitivity_windows = static_cast<int>(J);
+    tr.sensitivity.assign(set.split.size() * per_chamber, 0.0);
+    for (std::size_t s = 0; s < set.split.size(); ++s) {
+      const auto row = rows.find(set.sample_index[s]);
+      if (set.sample_index[s] < 0 || set.split[s] == 2 || row == rows.end()) continue;
+      std::copy(row->second.begin() + ci * per_chamber, row->second.begin() + (ci + 1) * per_chamber,
+                tr.sensitivity.begin() + s * per_chamber);
+    }
+  }
+}
+
+}  // namespace
+
 surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
                                         const std::string& test_dataset, std::ostream& progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -393,9 +529,20 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     for (long long i : set.not_periodic) progress << " " << i;
   }
   progress << "\n";
+  if (!spec.initial_weights.empty()) start_from_weights(set, spec.initial_weights);
+  if (spec.biomarker_weight > 0.0) attach_sensitivities(spec, set, out_path + ".sensitivity.csv", progress);
   TrainSpec mse_spec = spec;
   mse_spec.relative_floor = 0.0;
+  mse_spec.biomarker_weight = 0.0;
   TrainReport report = fit_chambers(mse_spec, set, progress, out_path + ".checkpoint");
+  if (spec.biomarker_weight > 0.0) {
+    TrainSpec biomarker_spec = mse_spec;
+    biomarker_spec.biomarker_weight = spec.biomarker_weight;
+    biomarker_spec.adam_iterations = spec.biomarker_iterations;
+    biomarker_spec.learning_rate = spec.biomarker_learning_rate;
+    progress << "train: biomarker fine-tuning (weight " << format_number(spec.biomarker_weight) << ")\n";
+    report = fit_chambers(biomarker_spec, set, progress, out_path + ".checkpoint");
+  }
   if (spec.relative_floor > 0.0) {
     TrainSpec relative_spec = spec;
     relative_spec.adam_iterations = spec.relative_iterations;

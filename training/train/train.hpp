@@ -76,8 +76,24 @@ struct TrainSpec {
   /// default). The shipped lumped model sets it: trained so before the alternans was found, it
   /// measured better in closed loop than every fit without them (docs/emulators.md §7).
   bool include_not_periodic = false;
+  /// Biomarker term of the loss (permissivity_sensitivity.hpp): biomarker_weight times the mean over
+  /// samples and sensitivity biomarkers of (Σ_j g_{c,b,j} mean_{t∈j} δ(t))², the relative closed-loop
+  /// biomarker error that the teacher-forced P̄ error δ(t) of chamber c predicts to first order; for
+  /// the sensitivity_chambers, on dataset samples that reached a limit cycle. 0 = none. The
+  /// sensitivities (1 + J·chambers oracle runs per sample) are kept in MODEL.sensitivity.csv and reused.
+  /// The term is added in a fine-tuning stage after the fit on the squared error of P̄ (from the start
+  /// it stalls: the predicted biomarker errors of a random network are O(1)): biomarker_iterations
+  /// Adam iterations at biomarker_learning_rate, then L-BFGS as configured.
+  double biomarker_weight = 0.0;
+  int biomarker_iterations = 200;
+  double biomarker_learning_rate = 5e-3;
+  int sensitivity_windows = 16;
+  std::vector<std::string> sensitivity_chambers{"LV", "RV"};
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
+  /// A model file whose chamber weights start the fit (same chambers, inputs and layer shapes, e.g.
+  /// an earlier fit on the same dataset; path as given, relative to the working directory). "" = random.
+  std::string initial_weights;
   int checkpoint_every = 50;       ///< write MODEL.checkpoint every this many iterations (0 = never)
   std::string spec_text;           ///< the spec file as written
 };
@@ -92,6 +108,11 @@ struct ChamberTrajectories {
   int features = 0;                              ///< exogenous inputs (input_size - latent)
   std::vector<double> exogenous;                 ///< [sample][step][feature]
   std::vector<double> target;                    ///< [sample][step] P̄ [-]
+  /// g of permissivity_sensitivity.hpp, [sample][biomarker][window]; samples past its end and rows of
+  /// zeros have no biomarker term. Empty: none for this chamber.
+  std::vector<double> sensitivity;
+  int sensitivity_biomarkers = 0;
+  int sensitivity_windows = 0;
 };
 
 struct TrainingSet {

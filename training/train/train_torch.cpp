@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/text_format.hpp"
+#include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/train.hpp"
 
 namespace heartemu::training {
@@ -108,23 +109,48 @@ void export_net(const Net& n, surrogate::ChamberNet& net) {
   }
 }
 
-/// [steps, batch, features] and [steps, batch] of the samples with split == which.
-void gather(const ChamberTrajectories& tr, const std::vector<int>& split, int which, Tensor& ext, Tensor& target) {
+/// One split's samples: exogenous inputs [steps, batch, features], target P̄ [steps, batch], and for the
+/// biomarker term (TrainSpec::biomarker_weight) the sensitivities G [batch, biomarkers, windows] with
+/// the window-mean matrix A [windows, steps] and the number of samples that have them.
+struct Batch {
+  Tensor ext, target, G, A;
+  double with_sensitivity = 0.0;
+  bool defined() const { return ext.defined(); }
+};
+
+Batch gather(const ChamberTrajectories& tr, const std::vector<int>& split, int which) {
+  Batch b;
   std::vector<int64_t> idx;
   for (std::size_t s = 0; s < split.size(); ++s) {
     if (split[s] == which) idx.push_back(static_cast<int64_t>(s));
   }
+  if (idx.empty()) return b;
   const int64_t n = static_cast<int64_t>(split.size());
   const Tensor all_ext = torch::from_blob(const_cast<double*>(tr.exogenous.data()), {n, tr.steps, tr.features}, kF64);
   const Tensor all_t = torch::from_blob(const_cast<double*>(tr.target.data()), {n, tr.steps}, kF64);
-  if (idx.empty()) {
-    ext = Tensor();
-    target = Tensor();
-    return;
-  }
   const Tensor sel = torch::tensor(idx, torch::kLong);
-  ext = all_ext.index_select(0, sel).permute({1, 0, 2}).contiguous();
-  target = all_t.index_select(0, sel).t().contiguous();
+  b.ext = all_ext.index_select(0, sel).permute({1, 0, 2}).contiguous();
+  b.target = all_t.index_select(0, sel).t().contiguous();
+  if (tr.sensitivity.empty()) return b;
+  const int64_t nb = tr.sensitivity_biomarkers, J = tr.sensitivity_windows;
+  std::vector<double> g(idx.size() * nb * J, 0.0);
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    const std::size_t from = static_cast<std::size_t>(idx[i] * nb * J);
+    if (from >= tr.sensitivity.size()) continue;  // added after the sensitivities (closed-loop rounds)
+    bool any = false;
+    for (int64_t k = 0; k < nb * J; ++k) any |= (g[i * nb * J + k] = tr.sensitivity[from + k]) != 0.0;
+    b.with_sensitivity += any ? 1.0 : 0.0;
+  }
+  if (b.with_sensitivity == 0.0) return b;
+  b.G = torch::from_blob(g.data(), {static_cast<int64_t>(idx.size()), nb, J}, kF64).clone();
+  std::vector<double> a(J * tr.steps, 0.0), count(J, 0.0);
+  for (int k = 0; k < tr.steps; ++k) count[sensitivity_window(k, tr.steps, static_cast<int>(J))] += 1.0;
+  for (int k = 0; k < tr.steps; ++k) {
+    const int j = sensitivity_window(k, tr.steps, static_cast<int>(J));
+    a[j * tr.steps + k] = 1.0 / count[j];
+  }
+  b.A = torch::from_blob(a.data(), {J, tr.steps}, kF64).clone();
+  return b;
 }
 
 }  // namespace
@@ -151,22 +177,30 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
   auto fit_one = [&](std::size_t c) {
     surrogate::ChamberNet& net = set.model.chambers[c];
     const ChamberTrajectories& tr = set.chambers[c];
-    Tensor ext, target, vext, vtarget;
-    gather(tr, set.split, 0, ext, target);
-    gather(tr, set.split, 1, vext, vtarget);
-    const bool has_val = vext.defined();
+    const Batch train = gather(tr, set.split, 0);
+    const Batch validation = gather(tr, set.split, 1);
+    const bool has_val = validation.defined();
     const double dt = set.model.dt, tau = net.time_scale;
     Net n = nets[c];
     // Squared error of P̄, optionally relative: (P̂ − P)/(P + floor) weighs the relaxed phases, where a
-    // small absolute error is a large share of the wall stress (TrainSpec::relative_floor).
-    auto loss_of = [&](const Net& nn, const Tensor& e, const Tensor& t) {
-      const Tensor d = rollout(nn, e, spec.warmup_beats, dt, tau) - t;
-      if (spec.relative_floor <= 0.0) return torch::mean(torch::square(d));
-      return torch::mean(torch::square(d / (t.abs() + spec.relative_floor))) * (spec.relative_floor * spec.relative_floor);
+    // small absolute error is a large share of the wall stress (TrainSpec::relative_floor); plus the
+    // biomarker term (TrainSpec::biomarker_weight): the closed-loop relative biomarker errors the P̄
+    // error predicts through the sensitivities, r = G · (A δ).
+    auto loss_of = [&](const Net& nn, const Batch& b) {
+      const Tensor d = rollout(nn, b.ext, spec.warmup_beats, dt, tau) - b.target;
+      Tensor loss = spec.relative_floor <= 0.0
+                        ? torch::mean(torch::square(d))
+                        : torch::mean(torch::square(d / (b.target.abs() + spec.relative_floor))) *
+                              (spec.relative_floor * spec.relative_floor);
+      if (spec.biomarker_weight > 0.0 && b.G.defined()) {
+        const Tensor r = torch::einsum("bkj,jb->bk", {b.G, torch::matmul(b.A, d)});
+        loss = loss + spec.biomarker_weight * torch::sum(torch::square(r)) / (b.with_sensitivity * b.G.size(1));
+      }
+      return loss;
     };
     auto val_loss = [&](const Net& nn) {
       torch::NoGradGuard g;
-      return has_val ? loss_of(nn, vext, vtarget).item<double>() : loss_of(nn, ext, target).item<double>();
+      return loss_of(nn, has_val ? validation : train).item<double>();
     };
     Net best = n.clone();
     double best_val = val_loss(n);
@@ -175,7 +209,7 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
     torch::optim::Adam adam(n.parameters(), torch::optim::AdamOptions(spec.learning_rate));
     for (int it = 1; it <= spec.adam_iterations; ++it) {
       adam.zero_grad();
-      Tensor loss = loss_of(n, ext, target);
+      Tensor loss = loss_of(n, train);
       loss.backward();
       adam.step();
       train_loss = loss.item<double>();
@@ -212,20 +246,20 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
                                                      .line_search_fn("strong_wolfe"));
       auto closure = [&]() {
         lbfgs.zero_grad();
-        Tensor loss = loss_of(n, ext, target);
+        Tensor loss = loss_of(n, train);
         loss.backward();
         return loss;
       };
       double before = 0.0, after = 0.0;
       {
         torch::NoGradGuard g;
-        before = loss_of(n, ext, target).item<double>();
+        before = loss_of(n, train).item<double>();
       }
       lbfgs.step(closure);
       const double v = val_loss(n);
       {
         torch::NoGradGuard g;
-        after = loss_of(n, ext, target).item<double>();
+        after = loss_of(n, train).item<double>();
       }
       say("train " + net.name + ": l-bfgs loss " + format_number(before) + " -> " + format_number(after) + ", validation " +
           format_number(v) + " (adam best " + format_number(best_val) + ")\n");
@@ -236,7 +270,7 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
     }
     {
       torch::NoGradGuard g;
-      train_loss = loss_of(best, ext, target).item<double>();
+      train_loss = loss_of(best, train).item<double>();
     }
     std::lock_guard<std::mutex> lock(mutex);
     export_net(best, net);

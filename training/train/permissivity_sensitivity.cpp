@@ -1,0 +1,82 @@
+#include "training/train/permissivity_sensitivity.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "core/text_format.hpp"
+#include "surrogate/emulator_setup.hpp"
+
+namespace heartemu::training {
+
+std::vector<std::string> sensitivity_overrides(const std::vector<std::string>& overrides, const SensitivityOptions& options) {
+  std::vector<std::string> ov = overrides;
+  ov.push_back("circulation.cycle_tolerance=" + format_number(options.cycle_tolerance));
+  ov.push_back("circulation.max_beats=" + std::to_string(options.max_beats));
+  return ov;
+}
+
+surrogate::QueryResult perturbed_oracle_query(const surrogate::Emulator& emulator, const std::vector<std::string>& overrides,
+                                              RuPermissivityOracle& oracle, int chamber,
+                                              const std::function<double(int k)>& added, const std::vector<double>& initial) {
+  const double dt = emulator.model().dt;
+  const double T = surrogate::emulated_case(emulator.model(), overrides).setup.circulation.T_HB;
+  const long steps = std::lround(T / dt);
+  surrogate::QueryOptions o;
+  o.initial_state = initial;
+  o.prescribed_permissivity = [&](std::size_t c, double t, double lambda) {
+    const double P = oracle(c, t, lambda);
+    if (static_cast<int>(c) != chamber || t == 0.0) return P;
+    return std::clamp(P + added(static_cast<int>(std::lround(t / dt) % steps)), 0.0, 1.0);
+  };
+  return emulator.query(overrides, o);
+}
+
+PermissivitySensitivity permissivity_sensitivity(const surrogate::Emulator& emulator,
+                                                 const std::vector<std::string>& overrides,
+                                                 const SensitivityOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const surrogate::EmulatorModel& model = emulator.model();
+  const std::vector<std::string> ov = sensitivity_overrides(overrides, options);
+  const surrogate::EmulatedCase ec = surrogate::emulated_case(model, ov);
+  const double dt = model.dt;
+  const int steps = static_cast<int>(std::lround(ec.setup.circulation.T_HB / dt));
+  std::vector<std::size_t> chamber_index;
+  for (const auto& name : options.chambers) {
+    const auto it = std::find_if(model.chambers.begin(), model.chambers.end(), [&](const auto& c) { return c.name == name; });
+    if (it == model.chambers.end()) throw InputError("sensitivity: the model has no chamber " + name);
+    chamber_index.push_back(static_cast<std::size_t>(it - model.chambers.begin()));
+  }
+  // One run of the oracle, P̄ of `chamber` raised by `added` in `window` (chamber −1: none).
+  auto run = [&](RuPermissivityOracle& oracle, int chamber, int window, double added, const std::vector<double>& initial) {
+    return perturbed_oracle_query(
+        emulator, ov, oracle, chamber,
+        [&](int k) { return sensitivity_window(k, steps, options.windows) == window ? added : 0.0; }, initial);
+  };
+  PermissivitySensitivity out;
+  RuPermissivityOracle cold(ec, dt);
+  const surrogate::QueryResult first = run(cold, -1, -1, 0.0, {});
+  out.base_beats = first.beats;
+  if (!first.converged) return out;
+  // The reference continues from the limit cycle as the perturbed runs do (same restart of the scheme).
+  RuPermissivityOracle reference_oracle = cold;
+  const surrogate::QueryResult reference = run(reference_oracle, -1, -1, 0.0, first.final_state);
+  const std::size_t nb = options.biomarkers.size(), J = static_cast<std::size_t>(options.windows);
+  out.g.assign(chamber_index.size() * nb * J, 0.0);
+  for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
+    for (std::size_t j = 0; j < J; ++j) {
+      RuPermissivityOracle oracle = cold;
+      const surrogate::QueryResult r = run(oracle, static_cast<int>(chamber_index[ci]), static_cast<int>(j), options.step,
+                                           first.final_state);
+      for (std::size_t b = 0; b < nb; ++b) {
+        const double b0 = reference.biomarkers.at(options.biomarkers[b]);
+        out.g[(ci * nb + b) * J + j] = (r.biomarkers.at(options.biomarkers[b]) - b0) / (options.step * b0);
+      }
+    }
+  }
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace heartemu::training
