@@ -69,6 +69,11 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   std::vector<std::vector<double>> u(nc);
   std::vector<std::vector<double>> table(nc);
   std::vector<std::vector<double>> z(nc), dz(nc), calcium(nc);
+  std::vector<char> prescribed(nc, 0);  // P̄ from options.prescribed_permissivity instead of the network
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto& only = options.prescribed_chambers;
+    prescribed[c] = options.prescribed_permissivity && (only.empty() || std::find(only.begin(), only.end(), c) != only.end());
+  }
   for (std::size_t c = 0; c < nc; ++c) {
     const ChamberNet& net = model_.chambers[c];
     const int n_in = net.input_size();
@@ -81,9 +86,9 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     }
     z[c].assign(net.latent, 0.0);
     dz[c].assign(2 * net.latent, 0.0);
-    chambers[c]->set_permissivity(options.prescribed_permissivity
+    chambers[c]->set_permissivity(prescribed[c]
                                       ? options.prescribed_permissivity(c, 0.0, lumped::fibre_stretch(p.initial.at("V_" + net.name), ec.walls[c].geometry))
-                                                                  : permissivity_readout(z[c].data()));
+                                      : permissivity_readout(z[c].data()));
   }
   std::vector<double> y = circulation::initial_state(network, p);  // μ at the isometric state of P(z = 0)
   if (!options.initial_state.empty()) {
@@ -134,12 +139,11 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
       std::copy(&table[c][n * n_in], &table[c][n * n_in] + n_in, u[c].begin());
       std::copy(z[c].begin(), z[c].end(), u[c].begin());
       u[c][net.latent] = calcium_drive(net, ec.queries[c], calcium[c][n], lambda);
-      if (!options.prescribed_permissivity) {  // the oracle leaves z = 0
+      if (!prescribed[c]) {  // a prescribed chamber (the oracle) leaves z = 0
         rates_[c]->evaluate(u[c].data(), dz[c].data());
         gated_update(net, dz[c].data(), dt, z[c].data());
       }
-      const double P = options.prescribed_permissivity ? options.prescribed_permissivity(c, t + dt, lambda)
-                                                       : permissivity_readout(z[c].data());
+      const double P = prescribed[c] ? options.prescribed_permissivity(c, t + dt, lambda) : permissivity_readout(z[c].data());
       chambers[c]->set_permissivity(P);
       if (loop) loop->set_permissivity(c, P);
     }

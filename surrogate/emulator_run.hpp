@@ -62,6 +62,9 @@ struct QueryOptions {
   /// the fibre stretch λ of the step's start, from this function instead of the network (called once
   /// per chamber and step, in time order; e.g. the FOM's own RU integrated alongside). Empty = the network.
   std::function<double(std::size_t c, double t, double lambda)> prescribed_permissivity;
+  /// With prescribed_permissivity: the chambers (model order) whose P̄ it gives; the others keep their
+  /// network (a diagnostic: which chamber's network error moves a biomarker). Empty = every chamber.
+  std::vector<std::size_t> prescribed_chambers;
   /// Verification only: step with the generic circulation::FixedStepper even where the dedicated
   /// EmulatorLoopStepper (emulator_loop.hpp) applies.
   bool generic_stepper = false;

@@ -103,3 +103,28 @@ TEST(PermissivitySensitivity, PredictsTheClosedLoopAnswerToAWindowedPermissivity
     EXPECT_NEAR(predicted, actual, 0.05 * std::abs(actual) + 2e-5) << o.biomarkers[b];
   }
 }
+
+// QueryOptions::prescribed_chambers: the oracle in some chambers, the network in the others (the
+// diagnostic of docs/emulators.md §7 that finds which chamber's network moves a biomarker). Listing
+// every chamber is the full oracle; the LV alone differs from both the full oracle and the network.
+TEST(PermissivityOracle, PrescribedChambersMixTheOracleAndTheNetwork) {
+  const std::string path = std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d/samples/sample_000000.h5";
+  const auto sample = training::read_sample(path, false);
+  const surrogate::Emulator emulator(surrogate::load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
+  const auto ec = surrogate::emulated_case(emulator.model(), sample.record.overrides);
+  auto run = [&](std::vector<std::size_t> only, bool oracle_on) {
+    training::RuPermissivityOracle oracle(ec, emulator.model().dt);
+    surrogate::QueryOptions o;
+    if (oracle_on) o.prescribed_permissivity = [&](std::size_t c, double t, double l) { return oracle(c, t, l); };
+    o.prescribed_chambers = std::move(only);
+    return emulator.query(sample.record.overrides, o).biomarkers.at("ESV_LV");
+  };
+  std::size_t lv = 0;
+  while (emulator.model().chambers[lv].name != "LV") ++lv;
+  const double all = run({}, true), listed = run({0, 1, 2, 3}, true), network = run({}, false), lv_only = run({lv}, true);
+  EXPECT_EQ(all, listed);
+  EXPECT_NE(lv_only, all);
+  EXPECT_NE(lv_only, network);
+  std::printf("ESV_LV: oracle %.3f, network %.3f, oracle in the LV only %.3f (FOM %.3f)\n", all, network, lv_only,
+              sample.biomarkers.at("ESV_LV"));
+}
