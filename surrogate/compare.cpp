@@ -97,6 +97,8 @@ RunPair emulate_sample(const Emulator& emulator, const std::vector<std::string>&
   p.a.label = "emulator, " + label;
   p.a.biomarkers = q.biomarkers;
   p.a.series = q.last_beat;
+  p.a.extrapolated = !q.warnings.empty();
+  p.a.periodic = q.converged;
   p.b.label = "FOM, " + label;
   p.b.biomarkers = fom_biomarkers;
   p.b.series = fom_series;
@@ -158,7 +160,10 @@ Comparison compare_pairs(const std::vector<RunPair>& pairs) {
       const double abs_err = std::abs(it->second - b);
       const double rel = abs_err == 0.0 ? 0.0 : abs_err / std::max(std::abs(b), 1e-300);
       accumulate(c.biomarkers[name], abs_err, rel);
+      if (!p.a.extrapolated) accumulate(c.biomarkers_in_range[name], abs_err, rel);
     }
+    if (p.a.extrapolated) c.extrapolated.push_back(p.a.label);
+    if (!p.a.periodic) c.candidate_not_periodic.push_back(p.a.label);
     if (p.a.series.rows() == 0 || p.b.series.rows() == 0 || !p.a.series.has("t") || !p.b.series.has("t")) continue;
     const auto& tb = p.b.series.column("t");
     const auto& ta = p.a.series.column("t");
@@ -177,6 +182,7 @@ Comparison compare_pairs(const std::vector<RunPair>& pairs) {
     }
   }
   finish(c.biomarkers);
+  finish(c.biomarkers_in_range);
   finish(c.traces);
   return c;
 }
@@ -191,6 +197,11 @@ void store_errors(const Comparison& c, std::map<std::string, double>& into) {
     into[k + ".max_abs"] = s.max_abs;
   }
   for (const auto& [k, s] : c.traces) into["trace." + k + ".max_rel"] = s.max_rel;
+  into["extrapolated"] = static_cast<double>(c.extrapolated.size());
+  into["candidate_not_periodic"] = static_cast<double>(c.candidate_not_periodic.size());
+  if (!c.extrapolated.empty()) {
+    for (const auto& [k, s] : c.biomarkers_in_range) into["in_range." + k + ".max_rel"] = s.max_rel;
+  }
 }
 
 std::string summary_line(const Comparison& c) {
@@ -202,6 +213,16 @@ std::string summary_line(const Comparison& c) {
     const auto it = c.biomarkers.find(k);
     if (it != c.biomarkers.end()) s += " " + k + " " + format_number(100 * it->second.max_rel) + "%";
   }
+  if (!c.candidate_not_periodic.empty()) {
+    s += "; " + std::to_string(c.candidate_not_periodic.size()) + " emulation(s) did not reach a limit cycle";
+  }
+  if (!c.extrapolated.empty()) {
+    s += "; without the " + std::to_string(c.extrapolated.size()) + " that extrapolate (an input outside its training range):";
+    for (const auto& k : key_biomarkers()) {
+      const auto it = c.biomarkers_in_range.find(k);
+      if (it != c.biomarkers_in_range.end()) s += " " + k + " " + format_number(100 * it->second.max_rel) + "%";
+    }
+  }
   return s;
 }
 
@@ -209,6 +230,10 @@ std::string comparison_json(const Comparison& c) {
   std::ostringstream o;
   o << "{\n  \"pairs\": " << c.pairs.size() << ",\n  \"failed\": " << c.failed << ",\n  \"left_out_not_periodic\": [";
   for (std::size_t i = 0; i < c.left_out.size(); ++i) o << (i ? ", " : "") << quote_string(c.left_out[i]);
+  o << "],\n  \"extrapolated\": [";
+  for (std::size_t i = 0; i < c.extrapolated.size(); ++i) o << (i ? ", " : "") << quote_string(c.extrapolated[i]);
+  o << "],\n  \"candidate_not_periodic\": [";
+  for (std::size_t i = 0; i < c.candidate_not_periodic.size(); ++i) o << (i ? ", " : "") << quote_string(c.candidate_not_periodic[i]);
   o << "],\n  \"labels\": [";
   for (std::size_t i = 0; i < c.pairs.size(); ++i) {
     o << (i ? ", " : "") << "[" << quote_string(c.pairs[i].a.label) << ", " << quote_string(c.pairs[i].b.label) << "]";
@@ -216,6 +241,12 @@ std::string comparison_json(const Comparison& c) {
   o << "],\n  \"biomarkers\": {";
   bool first = true;
   for (const auto& [k, s] : c.biomarkers) {
+    o << (first ? "\n" : ",\n") << "    " << quote_string(k) << ": " << stats_json(s);
+    first = false;
+  }
+  o << (first ? "}" : "\n  }") << ",\n  \"biomarkers_in_range\": {";
+  first = true;
+  for (const auto& [k, s] : c.biomarkers_in_range) {
     o << (first ? "\n" : ",\n") << "    " << quote_string(k) << ": " << stats_json(s);
     first = false;
   }
@@ -238,6 +269,12 @@ std::string comparison_html(const Comparison& c, const std::string& title) {
   }
   for (const auto& label : c.left_out) {
     page.metadata.push_back({"left out", label + " (the FOM did not reach a limit cycle)"});
+  }
+  for (const auto& label : c.extrapolated) {
+    page.metadata.push_back({"extrapolates", label + " (an input outside the training range)"});
+  }
+  for (const auto& label : c.candidate_not_periodic) {
+    page.metadata.push_back({"not periodic", label + " (no limit cycle within circulation.max_beats)"});
   }
   // Biomarker table: value = max relative error [%]; the notes list the rest.
   for (const auto& [k, s] : c.biomarkers) {

@@ -19,6 +19,8 @@ struct RunData {
   std::string label;
   std::map<std::string, double> biomarkers;
   ColumnTable series;  ///< may be empty (then no trace errors)
+  bool extrapolated = false;  ///< an emulator input was outside its training range (QueryResult::warnings)
+  bool periodic = true;       ///< the run reached its limit cycle (an emulator query: QueryResult::converged)
 };
 
 struct RunPair {
@@ -38,6 +40,11 @@ struct Comparison {
   int failed = 0;  ///< pairs whose candidate has no biomarkers (an emulation that failed)
   /// FOM samples left out: runs that did not reach a limit cycle (training::reached_limit_cycle).
   std::vector<std::string> left_out;
+  /// Pairs whose candidate extrapolated (RunData::extrapolated), and the biomarker errors of the others.
+  std::vector<std::string> extrapolated;
+  std::map<std::string, ErrorStats> biomarkers_in_range;
+  /// Pairs whose candidate did not reach a limit cycle (its recorded beat is one of several).
+  std::vector<std::string> candidate_not_periodic;
 };
 
 /// Reads biomarkers.json and series.csv of a run folder. InputError when biomarkers.json is missing.

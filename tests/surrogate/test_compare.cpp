@@ -52,3 +52,31 @@ TEST(Compare, RelativeErrorsOfKnownOffsets) {
   EXPECT_DOUBLE_EQ(c.biomarkers.at("SV_LV").mean_rel, (0.025 + 0.0125) / 2);
   EXPECT_DOUBLE_EQ(c.biomarkers.at("SV_LV").max_abs, 2.0);
 }
+
+// A pair whose emulator extrapolated is counted in the errors and named, and the errors without it
+// are given apart; a candidate that did not reach a limit cycle is named.
+TEST(Compare, ExtrapolatingAndNonPeriodicCandidatesAreNamedAndSplitOut) {
+  RunPair p1, p2;
+  p1.a.label = "in range";
+  p1.a.biomarkers = {{"SV_LV", 81.0}};
+  p1.b.biomarkers = {{"SV_LV", 80.0}};
+  p2.a.label = "outside";
+  p2.a.extrapolated = true;
+  p2.a.periodic = false;
+  p2.a.biomarkers = {{"SV_LV", 88.0}};
+  p2.b.biomarkers = {{"SV_LV", 80.0}};
+  const auto c = compare_pairs({p1, p2});
+  EXPECT_DOUBLE_EQ(c.biomarkers.at("SV_LV").max_rel, 0.1);
+  EXPECT_DOUBLE_EQ(c.biomarkers_in_range.at("SV_LV").max_rel, 0.0125);
+  EXPECT_EQ(c.biomarkers_in_range.at("SV_LV").count, 1);
+  ASSERT_EQ(c.extrapolated.size(), 1u);
+  EXPECT_EQ(c.extrapolated[0], "outside");
+  ASSERT_EQ(c.candidate_not_periodic.size(), 1u);
+  const auto line = summary_line(c);
+  EXPECT_NE(line.find("1 emulation(s) did not reach a limit cycle"), std::string::npos) << line;
+  EXPECT_NE(line.find("without the 1 that extrapolate"), std::string::npos) << line;
+  EXPECT_NE(line.find("SV_LV 1.25%"), std::string::npos) << line;
+  const auto j = training::parse_json(comparison_json(c));
+  EXPECT_EQ(j.at("biomarkers_in_range").at("SV_LV").at("max_rel").number, 0.0125);
+  EXPECT_EQ(j.at("extrapolated").items.size(), 1u);
+}
