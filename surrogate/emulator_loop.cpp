@@ -132,7 +132,7 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
   dpdx_.resize(nodes_.size());
 }
 
-void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const double* h_full) {
+void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian) {
   const std::size_t n = unknowns_.size();
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& node = nodes_[i];
@@ -149,7 +149,7 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
   }
   // f into F_, ∂f/∂x into J_.
   std::fill(F_.begin(), F_.end(), 0.0);
-  std::fill(J_.begin(), J_.end(), 0.0);
+  if (with_jacobian) std::fill(J_.begin(), J_.end(), 0.0);
   for (const Branch& br : branches_) {
     const double dp = pressure_[br.from] - pressure_[br.to];
     double Rt = br.R + br.R_series, dR = 0.0;
@@ -162,11 +162,13 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
     double Q, dQ_ddp = 0.0;
     if (br.state >= 0) {
       Q = x[br.state];
-      const double k = (1.0 - dR * Q) / br.L;  // ∂f_Q/∂dp
       F_[br.state] = (dp - Rt * Q) / br.L;
-      J_[br.state * n + sf] += k * dpdx_[br.from];
-      J_[br.state * n + st] -= k * dpdx_[br.to];
-      J_[br.state * n + br.state] -= Rt / br.L;
+      if (with_jacobian) {
+        const double k = (1.0 - dR * Q) / br.L;  // ∂f_Q/∂dp
+        J_[br.state * n + sf] += k * dpdx_[br.from];
+        J_[br.state * n + st] -= k * dpdx_[br.to];
+        J_[br.state * n + br.state] -= Rt / br.L;
+      }
     } else {
       Q = dp / Rt;
       dQ_ddp = 1.0 / Rt - dp * dR / (Rt * Rt);
@@ -176,6 +178,7 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
     const double w_to = nodes_[br.to].chamber >= 0 ? 1.0 : 1.0 / nodes_[br.to].C;
     F_[sf] -= w_from * Q;
     F_[st] += w_to * Q;
+    if (!with_jacobian) continue;
     if (br.state >= 0) {
       J_[sf * n + br.state] -= w_from;
       J_[st * n + br.state] += w_to;
@@ -188,6 +191,7 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
     }
   }
   for (std::size_t i = 0; i < n; ++i) F_[i] = x[i] - h_full[unknowns_[i]] - g * F_[i];
+  if (!with_jacobian) return;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) J_[i * n + j] = (i == j ? 1.0 : 0.0) - g * J_[i * n + j];
   }
@@ -207,17 +211,21 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
   // does, was measured slower: 3.9 iterations per step instead of 2.4, 3.45 vs 2.79 ms per beat).
   // Stop when the update, or its estimated remainder ρ/(1 − ρ)·|δ| (ρ the contraction rate of the
   // last two updates, the bound CVODE uses), is below the tolerance.
+  // The Jacobian is factorised at the predictor and again only when an iteration contracts by less
+  // than 1/4 (within a step it changes by O(|δ|), so the reused factors keep the convergence
+  // near-quadratic: one LU per step instead of two).
   bool converged = false;
-  double previous_update = 0.0;
+  double previous_update = 0.0, rate = 1.0;
   for (int iteration = 0; iteration < 12 && !converged; ++iteration) {
-    residual_and_jacobian(x_.data(), g, history_.data());
+    const bool refresh = iteration == 0 || (iteration >= 2 && rate > 0.25);
+    residual_and_jacobian(x_.data(), g, history_.data(), refresh);
     ++newton_iterations_;
-    if (!small_lu_factor(J_.data(), pivots_.data(), n)) break;
+    if (refresh && !small_lu_factor(J_.data(), pivots_.data(), n)) break;
     for (double& f : F_) f = -f;
     small_lu_solve(J_.data(), pivots_.data(), F_.data(), n);
     const double update = apply_newton_update(x_.data(), F_.data(), n);
     if (!std::isfinite(update)) break;
-    const double rate = iteration > 0 ? update / previous_update : 1.0;
+    rate = iteration > 0 ? update / previous_update : 1.0;
     converged = update < tolerance_ || (rate < 0.25 && rate / (1.0 - rate) * update < tolerance_);
     previous_update = update;
   }

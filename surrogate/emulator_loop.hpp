@@ -12,7 +12,9 @@
 ///    alone, p_c(V) = wall_pressure(V, a_XB μ1(V) f_SO(SL0 λ_f(V)));
 ///  * Newton runs on the circulation states only (12 for the closed loop of Regazzoni 2022), with
 ///    the exact Jacobian (analytic derivatives of p_c, of the valve law and of the branch flows),
-///    from the linear extrapolation 2 yₙ − yₙ₋₁: 2.4 iterations per step instead of 5.1.
+///    from the linear extrapolation 2 yₙ − yₙ₋₁, factorised once per step at the predictor (again
+///    only if an iteration contracts by less than 1/4): 2.1 iterations and one 12×12 LU per step,
+///    instead of 5.1 iterations on the 20 coupled states of FixedStepper.
 ///
 /// The solution is that of FixedStepper (same equations, same Newton tolerance on the circulation
 /// states; the moments are exact given V). Supported: every chamber an EmulatedChamber, compliance
@@ -80,8 +82,8 @@ class EmulatorLoopStepper {
     double R = 0.0, L = 0.0, R_series = 0.0;
     circulation::ValveLogResistances valve{circulation::ValveParameters{}};
   };
-  /// F(x) = x − h − g f(x) and J = I − g ∂f/∂x at x (n×n row-major).
-  void residual_and_jacobian(const double* x, double g, const double* h_full);
+  /// F(x) = x − h − g f(x) and, with_jacobian, J = I − g ∂f/∂x at x (n×n row-major).
+  void residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian);
   std::vector<Chamber> chambers_;  ///< in network node order
   std::vector<int> slot_;          ///< constructor order -> chambers_
   std::vector<Node> nodes_;
