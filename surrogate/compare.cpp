@@ -216,7 +216,9 @@ std::string summary_line(const Comparison& c) {
   if (!c.candidate_not_periodic.empty()) {
     s += "; " + std::to_string(c.candidate_not_periodic.size()) + " emulation(s) did not reach a limit cycle";
   }
-  if (!c.extrapolated.empty()) {
+  if (!c.extrapolated.empty() && c.extrapolated.size() == c.pairs.size()) {
+    s += "; all " + std::to_string(c.pairs.size()) + " extrapolate (an input outside its training range)";
+  } else if (!c.extrapolated.empty()) {
     s += "; without the " + std::to_string(c.extrapolated.size()) + " that extrapolate (an input outside its training range):";
     for (const auto& k : key_biomarkers()) {
       const auto it = c.biomarkers_in_range.find(k);
