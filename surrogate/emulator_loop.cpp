@@ -8,23 +8,35 @@
 
 namespace heartemu::surrogate {
 
-ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, double V, double P, double g, double h_V,
-                                                      double h_mu0, double h_mu1) {
+namespace {
+
+/// The moments of an implicit step eliminated at the new volume V, with what the pressure needs:
+/// λ_f, dλ/dV and the derivatives of μ0, μ1 in V.
+struct EliminatedMoments {
+  double ve = 0.0, s = 1.0;     ///< effective cavity volume and dve/dV
+  double lambda = 1.0, a = 0.0;  ///< λ_f and dλ/dV
+  double mu0 = 0.0, dmu0 = 0.0, mu1 = 0.0, dmu1 = 0.0;
+};
+
+EliminatedMoments eliminated_moments(const ChamberWall& w, double V, double P, double g, double h_V, double h_mu0,
+                                     double h_mu1) {
   const auto& geo = w.geometry;
   const auto& rdq = w.rdq20;
+  EliminatedMoments m;
   // Effective cavity volume (one_fibre.hpp) and its first two derivatives in V.
-  const double ve = lumped::safe_cavity_volume(V);
+  m.ve = lumped::safe_cavity_volume(V);
   const bool soft = V < lumped::kSoftCavityVolume;
-  const double s = soft ? ve / lumped::kSoftCavityVolume : 1.0;   // dve/dV
-  const double ds = soft ? s / lumped::kSoftCavityVolume : 0.0;   // d²ve/dV²
-  const double lambda = lumped::fibre_stretch(V, geo);
+  m.s = soft ? m.ve / lumped::kSoftCavityVolume : 1.0;            // dve/dV
+  const double ds = soft ? m.s / lumped::kSoftCavityVolume : 0.0;  // d²ve/dV²
+  m.lambda = lumped::fibre_stretch(V, geo);
+  const double l2 = m.lambda * m.lambda;
   const double K = 1.0 / (geo.V_wall + 3.0 * geo.V_cav0);
-  const double a = s * K / (lambda * lambda);                      // dλ/dV
-  const double da = K * (ds / (lambda * lambda) - 2.0 * s * a / (lambda * lambda * lambda));
+  m.a = m.s * K / l2;                                              // dλ/dV
+  const double da = K * (ds / l2 - 2.0 * m.s * m.a / (l2 * m.lambda));
   // Shortening velocity from the discrete volume rate of the step.
   const double Vdot = (V - h_V) / g;
-  const double v = -a * Vdot;
-  const double dv = -(da * Vdot + a / g);
+  const double v = -m.a * Vdot;
+  const double dv = -(da * Vdot + m.a / g);
   double r = rdq.r0, dr = 0.0;
   if (w.lengthening_detachment) {
     r += rdq.alpha * std::abs(v);
@@ -34,24 +46,34 @@ ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, doub
     dr = rdq.alpha * dv;
   }
   const double D = 1.0 + g * r;
-  const double mu0 = (g * P * rdq.mu0_fP + h_mu0) / D;
-  const double dmu0 = -mu0 * g * dr / D;
-  const double mu1 = (g * (P * rdq.mu1_fP - v * mu0) + h_mu1) / D;
-  const double dmu1 = (-g * (dv * mu0 + v * dmu0) - mu1 * g * dr) / D;
-  const double SL = rdq.SL0 * lambda;
+  m.mu0 = (g * P * rdq.mu0_fP + h_mu0) / D;
+  m.dmu0 = -m.mu0 * g * dr / D;
+  m.mu1 = (g * (P * rdq.mu1_fP - v * m.mu0) + h_mu1) / D;
+  m.dmu1 = (-g * (dv * m.mu0 + v * m.dmu0) - m.mu1 * g * dr) / D;
+  return m;
+}
+
+}  // namespace
+
+ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, double V, double P, double g, double h_V,
+                                                      double h_mu0, double h_mu1) {
+  const auto& geo = w.geometry;
+  const auto& rdq = w.rdq20;
+  const EliminatedMoments m = eliminated_moments(w, V, P, g, h_V, h_mu0, h_mu1);
+  const double SL = rdq.SL0 * m.lambda;
   const double f = cell::rdq20_single_overlap(SL, rdq);
-  const double df = cell::rdq20_single_overlap_derivative(SL, rdq) * rdq.SL0 * a;
-  const double Ta = rdq.a_XB * mu1 * f;
-  const double dTa = rdq.a_XB * (dmu1 * f + mu1 * df);
-  const double sigma = lumped::passive_fibre_stress(lambda, w.passive) + Ta;
-  const double dsigma = lumped::passive_fibre_stress_derivative(lambda, w.passive) * a + dTa;
-  const double G = std::log1p(geo.V_wall / ve) / 3.0;
-  const double dG = -geo.V_wall * s / (3.0 * ve * (ve + geo.V_wall));
+  const double df = cell::rdq20_single_overlap_derivative(SL, rdq) * rdq.SL0 * m.a;
+  const double Ta = rdq.a_XB * m.mu1 * f;
+  const double dTa = rdq.a_XB * (m.dmu1 * f + m.mu1 * df);
+  const double sigma = lumped::passive_fibre_stress(m.lambda, w.passive) + Ta;
+  const double dsigma = lumped::passive_fibre_stress_derivative(m.lambda, w.passive) * m.a + dTa;
+  const double G = std::log1p(geo.V_wall / m.ve) / 3.0;
+  const double dG = -geo.V_wall * m.s / (3.0 * m.ve * (m.ve + geo.V_wall));
   ChamberPressureDerivative out;
   out.p = lumped::kMmHgPerKPa * sigma * G;
   out.dpdV = lumped::kMmHgPerKPa * (dsigma * G + sigma * dG);
-  out.mu0 = mu0;
-  out.mu1 = mu1;
+  out.mu0 = m.mu0;
+  out.mu1 = m.mu1;
   return out;
 }
 
@@ -235,11 +257,10 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
   }
   previous_ = y;
   for (std::size_t k = 0; k < n; ++k) y[unknowns_[k]] = x_[k];
-  for (const Chamber& c : chambers_) {
-    const ChamberPressureDerivative pc = eliminated_chamber_pressure(c.wall, y[c.V], c.P, g, history_[c.V],
-                                                                     history_[c.mu0], history_[c.mu1]);
-    y[c.mu0] = pc.mu0;
-    y[c.mu1] = pc.mu1;
+  for (const Chamber& c : chambers_) {  // the moments at the new volumes (no pressure needed)
+    const EliminatedMoments m = eliminated_moments(c.wall, y[c.V], c.P, g, history_[c.V], history_[c.mu0], history_[c.mu1]);
+    y[c.mu0] = m.mu0;
+    y[c.mu1] = m.mu1;
   }
   previous_dt_ = dt;
   has_previous_ = true;
