@@ -1,12 +1,12 @@
 // Accuracy of the shipped emulator models/lumped_emulator.json against the lumped FOM
 // (docs/emulators.md §7), on data shipped with it (exports of `heartemu dataset export-csv`):
 //   models/lumped_emulator_test.csv    the held-out samples (design lumped_emulator_test.toml: 30 points,
-//                                      the 23 where the FOM reaches a limit cycle; limit_cycle = 1)
+//                                      the 28 where the FOM reaches a limit cycle; limit_cycle = 1)
 //   models/lumped_emulator_live0d.csv  column E with R_AR_SYS or C_AR_SYS 20 % outside the training range
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
-// STATUS: the format-2 model (learned RU permissivity, exact crossbridges) is stable in closed loop but
-// its LV volumes are far off (docs/emulators.md §7): these tests fail today and carry the label `slow`
-// so that the default suite stays meaningful.
+// STATUS: the format-2 model (learned RU permissivity, exact crossbridges, fitted with the biomarker
+// term) meets the live-0D limits and the held-out SV, pmax and Qmax ones, not yet the held-out EDV/ESV
+// of both ventricles (docs/emulators.md §7): the held-out test fails today, hence the label `slow`.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
 #include <gtest/gtest.h>
@@ -65,7 +65,7 @@ Emulator shipped() { return Emulator(load_model(std::string(HEARTEMU_SOURCE_DIR)
 TEST(LumpedEmulator, HeldOutErrorsWithinTheIssueLimits) {
   const Emulator e = shipped();
   const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_test.csv");
-  ASSERT_GE(pairs.size(), 20u);  // the issue's 20 held-out samples (23 periodic of 30)
+  ASSERT_GE(pairs.size(), 20u);  // the issue's 20 held-out samples (28 periodic of 30)
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 

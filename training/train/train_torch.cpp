@@ -276,8 +276,14 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
     export_net(best, net);
     report.final_loss[net.name + ".train"] = train_loss;
     report.final_loss[net.name + ".validation"] = best_val;
+    double rms = std::sqrt(best_val);
+    if (spec.biomarker_weight > 0.0 && train.G.defined()) {  // the loss holds the biomarker term: P̄ alone
+      torch::NoGradGuard g;
+      const Batch& b = has_val ? validation : train;
+      rms = std::sqrt(torch::mean(torch::square(rollout(best, b.ext, spec.warmup_beats, dt, tau) - b.target)).item<double>());
+    }
     progress << "train " << net.name << ": done, loss " << format_number(train_loss) << " validation "
-             << format_number(best_val) << " (relative RMS " << format_number(std::sqrt(best_val)) << "; largest training P "
+             << format_number(best_val) << " (validation RMS of P̄ " << format_number(rms) << "; largest training P "
              << format_number(net.permissivity_scale) << ")\n" << std::flush;
   };
   const int threads = std::max(1, std::min<int>(spec.threads, static_cast<int>(nc)));
