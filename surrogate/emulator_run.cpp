@@ -152,8 +152,14 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
       return;
     }
     y_before = y;
-    if (!loop->step(dt, y)) {  // y unchanged: the generic stepper takes this step
-      stepper.reset();         // implicit Euler, substepped as needed
+    if (!loop->step(dt, y)) {  // y unchanged: the generic stepper takes this step, the same BDF2 step
+      const std::vector<double>* previous = nullptr;
+      double previous_dt = 0.0;
+      if (loop->history(previous, previous_dt) && previous_dt == dt) {
+        stepper.set_history(*previous, dt);  // (implicit Euler substeps if its Newton fails too)
+      } else {
+        stepper.reset();
+      }
       stepper.step(t, dt, y);
       loop->accept_external_step(y_before, dt);
     }
@@ -236,6 +242,8 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   r.rhs_evaluations = stepper.rhs_evaluations();
   r.newton_iterations = stepper.newton_iterations() + (loop ? loop->newton_iterations() : 0);
   r.dedicated_stepper = loop != nullptr;
+  r.fallback_steps = loop ? loop->failed_steps() : 0;
+  r.implicit_euler_substeps = stepper.substeps();
   const auto end = std::chrono::steady_clock::now();
   r.wall_seconds = std::chrono::duration<double>(end - wall_start).count();
   r.seconds_per_beat = std::chrono::duration<double>(end - beats_start).count() / std::max(1, r.beats);

@@ -50,6 +50,8 @@ struct QueryResult {
   std::vector<double> final_state;             ///< circulation states, then every chamber's z
   long steps = 0, rhs_evaluations = 0, newton_iterations = 0;  ///< of the circulation's implicit solves
   bool dedicated_stepper = false;  ///< EmulatorLoopStepper took the steps (see QueryOptions::generic_stepper)
+  long fallback_steps = 0;         ///< steps the dedicated stepper's Newton failed, taken by FixedStepper
+  long implicit_euler_substeps = 0;  ///< FixedStepper steps whose BDF2 Newton failed: implicit Euler substeps
 };
 
 struct QueryOptions {

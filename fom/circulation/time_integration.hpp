@@ -49,6 +49,13 @@ class FixedStepper {
   void step(double t, double dt, std::vector<double>& y);
   /// Forgets the step history (bdf2 restarts with implicit Euler), e.g. after y was changed.
   void reset() { has_previous_ = false; }
+  /// Sets the step history: `previous` is the state before the last step of `dt`, taken by another
+  /// scheme (so that the next step of the same dt is bdf2, as if this stepper had taken it).
+  void set_history(const std::vector<double>& previous, double dt) {
+    previous_ = previous;
+    previous_dt_ = dt;
+    has_previous_ = true;
+  }
   /// Newton stops when max_i |δ_i|/max(|z_i|, 1) is below this (default 1e-10).
   void set_newton_tolerance(double tolerance) { newton_tolerance_ = tolerance; }
   long rhs_evaluations() const { return rhs_evaluations_; }

@@ -225,6 +225,8 @@ TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceAndInitialWeightsRestartAFit) 
   for (std::size_t c = 0; c < m.chambers.size(); ++c) EXPECT_EQ(r.chambers[c].layers[0].W, m.chambers[c].layers[0].W);
   auto other = training::parse_train_spec(std::string(kSpec) + "initial_weights = \"" + (dir / "none.json").string() + "\"\n", "toy.toml");
   EXPECT_ANY_THROW(training::train_emulator(other, dataset(), (dir / "x.json").string(), "", log));
+  auto unknown = training::parse_train_spec(std::string(kSpec) + "biomarker_weight = 1.0\nsensitivity_chambers = [\"XX\"]\n", "toy.toml");
+  EXPECT_THROW(training::train_emulator(unknown, dataset(), (dir / "u.json").string(), "", log), heartemu::InputError);
   std::filesystem::remove_all(dir);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_weight = -1.0\n", "toy.toml"), heartemu::InputError);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "sensitivity_windows = 0\n", "toy.toml"), heartemu::InputError);

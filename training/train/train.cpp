@@ -429,6 +429,13 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
   SensitivityOptions o;
   o.windows = spec.sensitivity_windows;
   o.chambers = spec.sensitivity_chambers;
+  std::vector<std::size_t> chamber_index;  // sensitivity chamber -> model chamber
+  for (const auto& name : o.chambers) {
+    const auto it = std::find_if(set.model.chambers.begin(), set.model.chambers.end(),
+                                 [&](const auto& c) { return c.name == name; });
+    if (it == set.model.chambers.end()) throw InputError("[training] sensitivity_chambers: no chamber " + name);
+    chamber_index.push_back(static_cast<std::size_t>(it - set.model.chambers.begin()));
+  }
   const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
   const std::string key = sensitivity_key(set, o);
   std::map<long long, std::vector<double>> rows;  // dataset index -> [chamber][biomarker][window]
@@ -460,6 +467,7 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
              << " RU-oracle runs each; kept in " << cache << ")\n" << std::flush;
     std::mutex mutex;
     std::size_t next = 0, done = 0;
+    std::string input_error;  // an InputError of a worker, rethrown after the join
     auto work = [&]() {
       const surrogate::Emulator emulator(set.model);
       for (;;) {
@@ -472,7 +480,12 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
         PermissivitySensitivity r;
         try {
           r = permissivity_sensitivity(emulator, set.overrides[s], o);
-        } catch (const SolverError&) {
+        } catch (const SolverError&) {  // no sensitivities: the sample gets no biomarker term (said below)
+        } catch (const InputError& e) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (input_error.empty()) input_error = e.what();
+          next = todo.size();
+          return;
         }
         std::lock_guard<std::mutex> lock(mutex);
         ++done;
@@ -487,6 +500,7 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
     std::vector<std::thread> pool;
     for (int t = 0; t < std::max(1, spec.threads); ++t) pool.emplace_back(work);
     for (auto& th : pool) th.join();
+    if (!input_error.empty()) throw InputError(input_error);
     std::ofstream out(cache);
     out << key << "\n";
     out.precision(17);
@@ -497,9 +511,7 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
     }
   }
   for (std::size_t ci = 0; ci < o.chambers.size(); ++ci) {
-    const auto it = std::find_if(set.model.chambers.begin(), set.model.chambers.end(),
-                                 [&](const auto& c) { return c.name == o.chambers[ci]; });
-    ChamberTrajectories& tr = set.chambers[static_cast<std::size_t>(it - set.model.chambers.begin())];
+    ChamberTrajectories& tr = set.chambers[chamber_index[ci]];
     tr.sensitivity_biomarkers = static_cast<int>(nb);
     tr.sensitivity_windows = static_cast<int>(J);
     tr.sensitivity.assign(set.split.size() * per_chamber, 0.0);
