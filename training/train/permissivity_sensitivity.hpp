@@ -9,7 +9,7 @@
 /// show. Used by the biomarker term of the training loss (TrainSpec::biomarker_weight): the
 /// teacher-forced P̄ error δ(t) predicts the closed-loop biomarker error Σ_j g_{c,b,j} mean_{t∈j} δ(t).
 ///
-/// Why (docs/emulators.md §7, item 11): at column E an error of 0.005 in the LV's diastolic P̄ (P̄ ≈
+/// Why (docs/emulators.md §7, item 10): at column E an error of 0.005 in the LV's diastolic P̄ (P̄ ≈
 /// 0.01 there) moves ESV_LV by about 4 %, an error of the same size in systole by 0.05 %: the
 /// squared error of P̄ alone weighs them alike.
 
