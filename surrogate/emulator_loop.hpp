@@ -59,12 +59,8 @@ class EmulatorLoopStepper {
   /// Tells the stepper that y advanced by another scheme (keeps the BDF2 history consistent).
   void accept_external_step(const std::vector<double>& y_before, double dt);
   void reset() { has_previous_ = false; }
-  /// The state before the last step and that step's dt (false: no history, the next step is implicit Euler).
-  bool history(const std::vector<double>*& previous, double& dt) const {
-    previous = &previous_;
-    dt = previous_dt_;
-    return has_previous_;
-  }
+  /// The state before the last step when that step had this dt (the next step is BDF2), else null.
+  const std::vector<double>* history(double dt) const { return has_previous_ && previous_dt_ == dt ? &previous_ : nullptr; }
   void set_newton_tolerance(double tolerance) { tolerance_ = tolerance; }
   long newton_iterations() const { return newton_iterations_; }
   long failed_steps() const { return failed_steps_; }

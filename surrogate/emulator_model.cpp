@@ -68,11 +68,15 @@ const ModelInput* EmulatorModel::input(const std::string& key) const {
   return nullptr;
 }
 
-const ChamberNet& EmulatorModel::chamber(const std::string& chamber_name) const {
-  for (const auto& c : chambers) {
-    if (c.name == chamber_name) return c;
+std::size_t EmulatorModel::chamber_index(const std::string& chamber_name) const {
+  for (std::size_t c = 0; c < chambers.size(); ++c) {
+    if (chambers[c].name == chamber_name) return c;
   }
   throw InputError("emulator " + name + ": no chamber " + chamber_name);
+}
+
+const ChamberNet& EmulatorModel::chamber(const std::string& chamber_name) const {
+  return chambers[chamber_index(chamber_name)];
 }
 
 std::string model_json(const EmulatorModel& m) {

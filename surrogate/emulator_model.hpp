@@ -110,6 +110,8 @@ struct EmulatorModel {
 
   const ModelInput* input(const std::string& key) const;
   const ChamberNet& chamber(const std::string& name) const;
+  /// Position of chamber `name` in `chambers`. InputError when there is none.
+  std::size_t chamber_index(const std::string& name) const;
 };
 
 /// Writes the model as JSON (numbers exact to the bit), atomically.

@@ -153,9 +153,8 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
     }
     y_before = y;
     if (!loop->step(dt, y)) {  // y unchanged: the generic stepper takes this step, the same BDF2 step
-      const std::vector<double>* previous = nullptr;
-      double previous_dt = 0.0;
-      if (loop->history(previous, previous_dt) && previous_dt == dt) {
+      const std::vector<double>* previous = loop->history(dt);
+      if (previous) {
         stepper.set_history(*previous, dt);  // (implicit Euler substeps if its Newton fails too)
       } else {
         stepper.reset();

@@ -79,19 +79,18 @@ TEST(PermissivitySensitivity, PredictsTheClosedLoopAnswerToAWindowedPermissivity
   o.biomarkers = {"EDV_LV", "ESV_LV", "pmax_LV", "Qmax_AV"};
   const auto g = training::permissivity_sensitivity(emulator, sample.record.overrides, o);
   ASSERT_TRUE(g.ok());
-  const int lv = 0;  // the synthetic model's chamber order: LV RV LA RA
-  ASSERT_EQ(emulator.model().chambers[lv].name, "LV");
+  const int lv = static_cast<int>(emulator.model().chamber_index("LV"));
   // The error: one value per window, of both signs and unequal sizes (absolute P̄).
   const std::vector<double> delta = {1.5e-3, -1.0e-3, 0.5e-3, 2.0e-3};
   const auto ov = training::sensitivity_overrides(sample.record.overrides, o);
   const int steps = 800;
   training::RuPermissivityOracle cold(surrogate::emulated_case(emulator.model(), ov), emulator.model().dt);
-  const auto first = training::perturbed_oracle_query(emulator, ov, cold, -1, [](int) { return 0.0; }, {});
+  const auto first = training::perturbed_oracle_query(emulator, ov, cold, -1, steps, [](int) { return 0.0; }, {});
   ASSERT_TRUE(first.converged);
   training::RuPermissivityOracle reference_oracle = cold, perturbed_oracle = cold;
-  const auto reference = training::perturbed_oracle_query(emulator, ov, reference_oracle, -1, [](int) { return 0.0; }, first.final_state);
+  const auto reference = training::perturbed_oracle_query(emulator, ov, reference_oracle, -1, steps, [](int) { return 0.0; }, first.final_state);
   const auto perturbed = training::perturbed_oracle_query(
-      emulator, ov, perturbed_oracle, lv, [&](int k) { return delta[training::sensitivity_window(k, steps, 4)]; },
+      emulator, ov, perturbed_oracle, lv, steps, [&](int k) { return delta[training::sensitivity_window(k, steps, 4)]; },
       first.final_state);
   ASSERT_TRUE(perturbed.converged);
   for (std::size_t b = 0; b < o.biomarkers.size(); ++b) {
@@ -119,8 +118,7 @@ TEST(PermissivityOracle, PrescribedChambersMixTheOracleAndTheNetwork) {
     o.prescribed_chambers = std::move(only);
     return emulator.query(sample.record.overrides, o).biomarkers.at("ESV_LV");
   };
-  std::size_t lv = 0;
-  while (emulator.model().chambers[lv].name != "LV") ++lv;
+  const std::size_t lv = emulator.model().chamber_index("LV");
   const double all = run({}, true), listed = run({0, 1, 2, 3}, true), network = run({}, false), lv_only = run({lv}, true);
   EXPECT_EQ(all, listed);
   EXPECT_NE(lv_only, all);

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/errors.hpp"
 #include "core/text_format.hpp"
 #include "surrogate/emulator_setup.hpp"
 
@@ -18,11 +17,9 @@ std::vector<std::string> sensitivity_overrides(const std::vector<std::string>& o
 }
 
 surrogate::QueryResult perturbed_oracle_query(const surrogate::Emulator& emulator, const std::vector<std::string>& overrides,
-                                              RuPermissivityOracle& oracle, int chamber,
+                                              RuPermissivityOracle& oracle, int chamber, int steps,
                                               const std::function<double(int k)>& added, const std::vector<double>& initial) {
   const double dt = emulator.model().dt;
-  const double T = surrogate::emulated_case(emulator.model(), overrides).setup.circulation.T_HB;
-  const long steps = std::lround(T / dt);
   surrogate::QueryOptions o;
   o.initial_state = initial;
   o.prescribed_permissivity = [&](std::size_t c, double t, double lambda) {
@@ -43,15 +40,11 @@ PermissivitySensitivity permissivity_sensitivity(const surrogate::Emulator& emul
   const double dt = model.dt;
   const int steps = static_cast<int>(std::lround(ec.setup.circulation.T_HB / dt));
   std::vector<std::size_t> chamber_index;
-  for (const auto& name : options.chambers) {
-    const auto it = std::find_if(model.chambers.begin(), model.chambers.end(), [&](const auto& c) { return c.name == name; });
-    if (it == model.chambers.end()) throw InputError("sensitivity: the model has no chamber " + name);
-    chamber_index.push_back(static_cast<std::size_t>(it - model.chambers.begin()));
-  }
+  for (const auto& name : options.chambers) chamber_index.push_back(model.chamber_index(name));
   // One run of the oracle, P̄ of `chamber` raised by `added` in `window` (chamber −1: none).
   auto run = [&](RuPermissivityOracle& oracle, int chamber, int window, double added, const std::vector<double>& initial) {
     return perturbed_oracle_query(
-        emulator, ov, oracle, chamber,
+        emulator, ov, oracle, chamber, steps,
         [&](int k) { return sensitivity_window(k, steps, options.windows) == window ? added : 0.0; }, initial);
   };
   PermissivitySensitivity out;

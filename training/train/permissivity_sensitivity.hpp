@@ -42,10 +42,11 @@ struct PermissivitySensitivity {
 };
 
 /// A query of `emulator`'s exact part driven by `oracle`, with P̄ of chamber `chamber` (model order;
-/// −1: none) raised by added(k) at the beat's step k = round(t/dt) mod steps (clamped to [0, 1]),
-/// warm-started from `initial` (a QueryResult::final_state; empty: cold). `overrides` as for a query.
+/// −1: none) raised by added(k) at the beat's step k = round(t/dt) mod steps (steps per beat of the
+/// case; clamped to [0, 1]), warm-started from `initial` (a QueryResult::final_state; empty: cold).
+/// `overrides` as for a query.
 surrogate::QueryResult perturbed_oracle_query(const surrogate::Emulator& emulator, const std::vector<std::string>& overrides,
-                                              RuPermissivityOracle& oracle, int chamber,
+                                              RuPermissivityOracle& oracle, int chamber, int steps,
                                               const std::function<double(int k)>& added, const std::vector<double>& initial);
 
 /// The overrides of every run of permissivity_sensitivity: `overrides` with the options' cycle

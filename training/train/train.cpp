@@ -400,13 +400,13 @@ namespace {
 void start_from_weights(TrainingSet& set, const std::string& path) {
   const surrogate::EmulatorModel from = surrogate::load_model(path);
   for (auto& net : set.model.chambers) {
-    const auto it = std::find_if(from.chambers.begin(), from.chambers.end(), [&](const auto& c) { return c.name == net.name; });
-    if (it == from.chambers.end() || it->input_size() != net.input_size() || it->latent != net.latent ||
-        it->drive_scale != net.drive_scale || it->layers.empty()) {
+    const surrogate::ChamberNet& other = from.chamber(net.name);
+    if (other.input_size() != net.input_size() || other.latent != net.latent || other.drive_scale != net.drive_scale ||
+        other.layers.empty()) {
       throw InputError("[training] initial_weights = " + path + ": chamber " + net.name +
-                       " is missing or has other inputs, latent size or drive scale than this spec and dataset");
+                       " has other inputs, latent size or drive scale than this spec and dataset, or no weights");
     }
-    net.layers = it->layers;
+    net.layers = other.layers;
   }
 }
 
@@ -422,6 +422,38 @@ std::string sensitivity_key(const TrainingSet& set, const SensitivityOptions& o)
   return key;
 }
 
+using SensitivityRows = std::map<long long, std::vector<double>>;  // dataset index -> [chamber][biomarker][window]
+
+/// The rows of `cache` when its first line is `key` (else none); rows of another length are skipped.
+SensitivityRows read_sensitivity_cache(const std::string& cache, const std::string& key, std::size_t row_size) {
+  SensitivityRows rows;
+  std::ifstream in(cache);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != key) return rows;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    long long index = 0;
+    char comma = 0;
+    ls >> index;
+    std::vector<double> g;
+    double v = 0.0;
+    while (ls >> comma >> v) g.push_back(v);
+    if (g.size() == row_size) rows[index] = std::move(g);
+  }
+  return rows;
+}
+
+void write_sensitivity_cache(const std::string& cache, const std::string& key, const SensitivityRows& rows) {
+  std::ofstream out(cache);
+  out << key << "\n";
+  out.precision(17);
+  for (const auto& [index, g] : rows) {
+    out << index;
+    for (double v : g) out << "," << v;
+    out << "\n";
+  }
+}
+
 /// Fills ChamberTrajectories::sensitivity of the spec's sensitivity chambers (TrainSpec::biomarker_weight):
 /// measured for the training and validation samples that reached a limit cycle, or read back from
 /// `cache` when it holds them for the same dataset and options; written there after measuring.
@@ -429,32 +461,11 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
   SensitivityOptions o;
   o.windows = spec.sensitivity_windows;
   o.chambers = spec.sensitivity_chambers;
-  std::vector<std::size_t> chamber_index;  // sensitivity chamber -> model chamber
-  for (const auto& name : o.chambers) {
-    const auto it = std::find_if(set.model.chambers.begin(), set.model.chambers.end(),
-                                 [&](const auto& c) { return c.name == name; });
-    if (it == set.model.chambers.end()) throw InputError("[training] sensitivity_chambers: no chamber " + name);
-    chamber_index.push_back(static_cast<std::size_t>(it - set.model.chambers.begin()));
-  }
+  std::vector<std::size_t> chamber_index;  // sensitivity chamber -> model chamber ([training] sensitivity_chambers)
+  for (const auto& name : o.chambers) chamber_index.push_back(set.model.chamber_index(name));
   const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
   const std::string key = sensitivity_key(set, o);
-  std::map<long long, std::vector<double>> rows;  // dataset index -> [chamber][biomarker][window]
-  {
-    std::ifstream in(cache);
-    std::string line;
-    if (in && std::getline(in, line) && line == key) {
-      while (std::getline(in, line)) {
-        std::istringstream ls(line);
-        long long index = 0;
-        char comma = 0;
-        ls >> index;
-        std::vector<double> g;
-        double v = 0.0;
-        while (ls >> comma >> v) g.push_back(v);
-        if (g.size() == o.chambers.size() * per_chamber) rows[index] = std::move(g);
-      }
-    }
-  }
+  SensitivityRows rows = read_sensitivity_cache(cache, key, o.chambers.size() * per_chamber);
   std::vector<std::size_t> todo;
   for (std::size_t s = 0; s < set.split.size(); ++s) {
     const long long index = set.sample_index[s];
@@ -501,14 +512,7 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
     for (int t = 0; t < std::max(1, spec.threads); ++t) pool.emplace_back(work);
     for (auto& th : pool) th.join();
     if (!input_error.empty()) throw InputError(input_error);
-    std::ofstream out(cache);
-    out << key << "\n";
-    out.precision(17);
-    for (const auto& [index, g] : rows) {
-      out << index;
-      for (double v : g) out << "," << v;
-      out << "\n";
-    }
+    write_sensitivity_cache(cache, key, rows);
   }
   for (std::size_t ci = 0; ci < o.chambers.size(); ++ci) {
     ChamberTrajectories& tr = set.chambers[chamber_index[ci]];
