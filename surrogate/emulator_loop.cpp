@@ -225,9 +225,11 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
   const double g = (bdf2 ? 2.0 / 3.0 : 1.0) * dt;
   history_.resize(y.size());
   for (std::size_t i = 0; i < y.size(); ++i) history_[i] = bdf2 ? (4.0 * y[i] - previous_[i]) / 3.0 : y[i];
+  // Predictor: quadratic extrapolation 3yₙ − 3yₙ₋₁ + yₙ₋₂ after two steps of this dt, else linear.
+  const bool quadratic = bdf2 && has_older_;
   for (std::size_t k = 0; k < n; ++k) {
     const int i = unknowns_[k];
-    x_[k] = bdf2 ? 2.0 * y[i] - previous_[i] : y[i];  // predictor: linear extrapolation
+    x_[k] = quadratic ? 3.0 * (y[i] - previous_[i]) + older_[i] : bdf2 ? 2.0 * y[i] - previous_[i] : y[i];
   }
   // Full Newton (the exact Jacobian is cheap; keeping a factorised one across steps, as FixedStepper
   // does, was measured slower: 3.9 iterations per step instead of 2.4, 3.45 vs 2.79 ms per beat).
@@ -255,22 +257,25 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
     ++failed_steps_;
     return false;
   }
-  previous_ = y;
+  shift_history(y, dt);
   for (std::size_t k = 0; k < n; ++k) y[unknowns_[k]] = x_[k];
-  for (const Chamber& c : chambers_) {  // the moments at the new volumes (no pressure needed)
+  for (Chamber& c : chambers_) {  // the moments at the new volumes (no pressure needed)
     const EliminatedMoments m = eliminated_moments(c.wall, y[c.V], c.P, g, history_[c.V], history_[c.mu0], history_[c.mu1]);
     y[c.mu0] = m.mu0;
     y[c.mu1] = m.mu1;
+    c.lambda = m.lambda;
   }
-  previous_dt_ = dt;
-  has_previous_ = true;
   return true;
 }
 
-void EmulatorLoopStepper::accept_external_step(const std::vector<double>& y_before, double dt) {
+void EmulatorLoopStepper::shift_history(const std::vector<double>& y_before, double dt) {
+  has_older_ = has_previous_ && previous_dt_ == dt;
+  if (has_older_) older_.swap(previous_);
   previous_ = y_before;
   previous_dt_ = dt;
   has_previous_ = true;
 }
+
+void EmulatorLoopStepper::accept_external_step(const std::vector<double>& y_before, double dt) { shift_history(y_before, dt); }
 
 }  // namespace heartemu::surrogate

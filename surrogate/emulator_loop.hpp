@@ -12,8 +12,9 @@
 ///    alone, p_c(V) = wall_pressure(V, a_XB μ1(V) f_SO(SL0 λ_f(V)));
 ///  * Newton runs on the circulation states only (12 for the closed loop of Regazzoni 2022), with
 ///    the exact Jacobian (analytic derivatives of p_c, of the valve law and of the branch flows),
-///    from the linear extrapolation 2 yₙ − yₙ₋₁, factorised once per step at the predictor (again
-///    only if an iteration contracts by less than 1/4): 2.1 iterations and one 12×12 LU per step,
+///    from the quadratic extrapolation 3yₙ − 3yₙ₋₁ + yₙ₋₂ (linear after a restart), factorised once
+///    per step at the predictor (again only if an iteration contracts by less than 1/4): 2.0
+///    iterations (2.1 with the linear predictor; at a 2.5 ms step 2.1 vs 2.9) and one 12×12 LU per step,
 ///    instead of 5.1 iterations on the 20 coupled states of FixedStepper.
 ///
 /// The solution is that of FixedStepper (same equations, same Newton tolerance on the circulation
@@ -53,12 +54,14 @@ class EmulatorLoopStepper {
                       const std::vector<std::string>& chambers, const std::vector<ChamberWall>& walls);
   /// The permissivity P̄ of chamber chambers[c] (constructor order) for the next step.
   void set_permissivity(std::size_t c, double P) { chambers_[slot_[c]].P = P; }
+  /// The fibre stretch λ_f of chamber chambers[c] at the volume of the last successful step.
+  double stretch(std::size_t c) const { return chambers_[slot_[c]].lambda; }
   /// One step of y (the network's full state) over dt: BDF2 after a step of the same dt, implicit
   /// Euler otherwise. false when Newton does not converge (y unchanged, history kept).
   bool step(double dt, std::vector<double>& y);
   /// Tells the stepper that y advanced by another scheme (keeps the BDF2 history consistent).
   void accept_external_step(const std::vector<double>& y_before, double dt);
-  void reset() { has_previous_ = false; }
+  void reset() { has_previous_ = has_older_ = false; }
   /// The state before the last step when that step had this dt (the next step is BDF2), else null.
   const std::vector<double>* history(double dt) const { return has_previous_ && previous_dt_ == dt ? &previous_ : nullptr; }
   void set_newton_tolerance(double tolerance) { tolerance_ = tolerance; }
@@ -70,6 +73,7 @@ class EmulatorLoopStepper {
     ChamberWall wall;
     int V = -1, mu0 = -1, mu1 = -1;  ///< indices into y
     double P = 0.0;
+    double lambda = 1.0;  ///< λ_f at the last step's new volume
   };
   struct Node {
     circulation::NodeKind kind;
@@ -86,6 +90,8 @@ class EmulatorLoopStepper {
   };
   /// F(x) = x − h − g f(x) and, with_jacobian, J = I − g ∂f/∂x at x (n×n row-major).
   void residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian);
+  /// y_before becomes yₙ₋₁ (and yₙ₋₁ becomes yₙ₋₂ when that step had the same dt).
+  void shift_history(const std::vector<double>& y_before, double dt);
   std::vector<Chamber> chambers_;  ///< in network node order
   std::vector<int> slot_;          ///< constructor order -> chambers_
   std::vector<Node> nodes_;
@@ -93,9 +99,9 @@ class EmulatorLoopStepper {
   std::vector<int> unknowns_;  ///< x_k = y[unknowns_[k]]
   circulation::ValveLaw valve_law_;
   double tolerance_ = 1e-8;
-  bool has_previous_ = false;
+  bool has_previous_ = false, has_older_ = false;
   double previous_dt_ = 0.0;
-  std::vector<double> previous_, history_, x_, F_, J_, pressure_, dpdx_, flow_, dQdp_, dQdQ_;
+  std::vector<double> previous_, older_, history_, x_, F_, J_, pressure_, dpdx_, flow_, dQdp_, dQdQ_;
   std::vector<int> pivots_;
   long newton_iterations_ = 0, failed_steps_ = 0;
 };

@@ -130,12 +130,13 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
   std::vector<double> start = full_state();
   std::vector<double> magnitude(start.size());
 
+  bool loop_stretch = false;  // the loop stepper's λ_f are those of y (its last step was its own)
   auto advance = [&](int beat, int n) {
     const double t = (beat * steps + n) * dt;
     for (std::size_t c = 0; c < nc; ++c) {
       const ChamberNet& net = model_.chambers[c];
       const int n_in = net.input_size();
-      const double lambda = lumped::fibre_stretch(y[v_index[c]], ec.walls[c].geometry);
+      const double lambda = loop_stretch ? loop->stretch(c) : lumped::fibre_stretch(y[v_index[c]], ec.walls[c].geometry);
       std::copy(&table[c][n * n_in], &table[c][n * n_in] + n_in, u[c].begin());
       std::copy(z[c].begin(), z[c].end(), u[c].begin());
       u[c][net.latent] = calcium_drive(net, ec.queries[c], calcium[c][n], lambda);
@@ -152,7 +153,8 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
       return;
     }
     y_before = y;
-    if (!loop->step(dt, y)) {  // y unchanged: the generic stepper takes this step, the same BDF2 step
+    loop_stretch = loop->step(dt, y);
+    if (!loop_stretch) {  // y unchanged: the generic stepper takes this step, the same BDF2 step
       const std::vector<double>* previous = loop->history(dt);
       if (previous) {
         stepper.set_history(*previous, dt);  // (implicit Euler substeps if its Newton fails too)
