@@ -181,7 +181,7 @@ TEST(Train, ClosedLoopRoundsContinueTheFitOnTheEmulatorsOwnTrajectories) {
 // are measured once per dataset sample, kept beside the model and reused; their LV profile has the
 // physical sign and shape (more LV permissivity → smaller ESV_LV, most of all in the first half of
 // the beat, which holds the LV's filling: docs/emulators.md §7); initial_weights restarts from a fit.
-TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceAndInitialWeightsRestartAFit) {
+TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceRelinearizesInRoundsAndInitialWeightsRestartAFit) {
   auto spec = training::parse_train_spec(std::string(kSpec) +
                                              "biomarker_weight = 1.0\nbiomarker_iterations = 2\n"
                                              "sensitivity_windows = 2\nsensitivity_chambers = [\"LV\"]\nthreads = 2\n",
@@ -217,6 +217,22 @@ TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceAndInitialWeightsRestartAFit) 
   std::ostringstream again;
   training::train_emulator(spec, dataset(), out, "", again);
   EXPECT_EQ(again.str().find("permissivity sensitivities of"), std::string::npos) << again.str();
+  // A second round relinearizes at the fitted network and fine-tunes the sensitivity chambers only:
+  // the atria keep the weights of round 1 (the same seeded fit), the LV moves.
+  auto rounds = spec;
+  rounds.biomarker_rounds = 2;
+  std::ostringstream round_log;
+  const std::string out2 = (dir / "m2.json").string();
+  std::filesystem::copy_file(out + ".sensitivity.csv", out2 + ".sensitivity.csv");  // round 1's, reused
+  const auto m2 = training::train_emulator(rounds, dataset(), out2, "", round_log);
+  EXPECT_EQ(round_log.str().find("permissivity sensitivities of"), std::string::npos) << round_log.str();
+  EXPECT_NE(round_log.str().find("biomarker round 2/2: sensitivities of 4 samples"), std::string::npos) << round_log.str();
+  EXPECT_NE(round_log.str().find("round 2: closed-loop errors of the training and validation samples"), std::string::npos);
+  EXPECT_EQ(m2.training.at("biomarker_rounds"), "2");
+  for (std::size_t c = 0; c < m.chambers.size(); ++c) {
+    const bool lv = m.chambers[c].name == "LV";
+    EXPECT_EQ(m2.chambers[c].layers[0].W == m.chambers[c].layers[0].W, !lv) << m.chambers[c].name;
+  }
   // A fit of no iterations from these weights returns them unchanged.
   auto restart = training::parse_train_spec(std::string(kSpec) + "initial_weights = \"" + out + "\"\n", "toy.toml");
   restart.adam_iterations = 0;
@@ -230,4 +246,5 @@ TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceAndInitialWeightsRestartAFit) 
   std::filesystem::remove_all(dir);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_weight = -1.0\n", "toy.toml"), heartemu::InputError);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "sensitivity_windows = 0\n", "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_rounds = 0\n", "toy.toml"), heartemu::InputError);
 }

@@ -126,3 +126,101 @@ TEST(PermissivityOracle, PrescribedChambersMixTheOracleAndTheNetwork) {
   std::printf("ESV_LV: oracle %.3f, network %.3f, oracle in the LV only %.3f (FOM %.3f)\n", all, network, lv_only,
               sample.biomarkers.at("ESV_LV"));
 }
+
+// Why the shipped spec measures 80 windows (10 ms) and not 16: the closed loop's sensitivity to the
+// LV's P̄ changes several-fold within the 50 ms windows of the filling phase (docs/emulators.md §7,
+// item 13), so an error that changes sign within a window moves the biomarkers although its window
+// means are zero. Here one period of a sine per 50 ms window over the filling phase (50–250 ms): 16
+// windows predict nothing, 80 windows predict the closed loop's answer.
+TEST(PermissivitySensitivity, AnErrorThatChangesSignWithinAWindowNeedsFinerWindows) {
+  const std::string path = std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d/samples/sample_000000.h5";
+  const auto sample = training::read_sample(path, false);
+  const surrogate::Emulator emulator(surrogate::synthetic::synthetic_model());
+  const int lv = static_cast<int>(emulator.model().chamber_index("LV"));
+  const int steps = 800;  // dt = 1 ms, T_HB = 0.8 s
+  auto delta = [](int k) {
+    const double t = 1e-3 * k;
+    return t >= 0.05 && t < 0.25 ? 3e-3 * std::sin(2.0 * M_PI * (t - 0.05) / 0.05) : 0.0;
+  };
+  training::SensitivityOptions o;
+  o.chambers = {"LV"};
+  o.biomarkers = {"EDV_LV", "ESV_LV"};
+  const auto ov = training::sensitivity_overrides(sample.record.overrides, o);
+  training::RuPermissivityOracle cold(surrogate::emulated_case(emulator.model(), ov), emulator.model().dt);
+  const auto first = training::perturbed_oracle_query(emulator, ov, cold, -1, steps, [](int) { return 0.0; }, {});
+  ASSERT_TRUE(first.converged);
+  training::RuPermissivityOracle reference_oracle = cold, perturbed_oracle = cold;
+  const auto reference = training::perturbed_oracle_query(emulator, ov, reference_oracle, -1, steps, [](int) { return 0.0; }, first.final_state);
+  const auto perturbed = training::perturbed_oracle_query(emulator, ov, perturbed_oracle, lv, steps, delta, first.final_state);
+  ASSERT_TRUE(perturbed.converged);
+  // g of 80 windows; by linearity a 50 ms window's g is the sum of its five 10 ms windows'.
+  o.windows = 80;
+  const auto g = training::permissivity_sensitivity(emulator, sample.record.overrides, o);
+  ASSERT_TRUE(g.ok());
+  auto predicted = [&](int windows) {
+    const std::size_t esv = 1;  // o.biomarkers[1]
+    std::vector<double> mean(windows, 0.0), count(windows, 0.0), gw(windows, 0.0);
+    for (int k = 0; k < steps; ++k) {
+      const int j = training::sensitivity_window(k, steps, windows);
+      mean[j] += delta(k);
+      count[j] += 1.0;
+    }
+    for (int j = 0; j < 80; ++j) gw[j * windows / 80] += g.g[esv * 80 + j];
+    double p = 0.0;
+    for (int j = 0; j < windows; ++j) p += gw[j] * mean[j] / count[j];
+    return p;
+  };
+  const double b0 = reference.biomarkers.at("ESV_LV");
+  const double actual = (perturbed.biomarkers.at("ESV_LV") - b0) / b0;
+  const double coarse = predicted(16), fine = predicted(80);
+  std::printf("ESV_LV: closed loop %+.5f, predicted with 16 windows %+.5f, with 80 windows %+.5f\n", actual, coarse, fine);
+  EXPECT_GT(std::abs(actual), 5e-4);            // the error matters (measured 9e-4) ...
+  EXPECT_LT(std::abs(coarse), 1e-6);            // ... but its 50 ms means are zero
+  EXPECT_NEAR(fine, actual, 0.1 * std::abs(actual));
+}
+
+// The sensitivities at an imperfect network's closed loop (permissivity_sensitivity's `base`, the
+// relinearization of TrainSpec::biomarker_rounds): at errors of the size the fits leave, the closed
+// loop's answer has a second-order part (here 5 % of it, measured −3.53 % vs −3.71 % predicted at
+// the FOM; in a fit whose biomarker term has cancelled the linear part, most of what is left:
+// docs/emulators.md §7, item 13). The sensitivities at half the error (the midpoint rule
+// b(δ) − b(0) ≈ g(δ/2)·δ, third-order accurate) predict it (measured −3.52 %).
+TEST(PermissivitySensitivity, SensitivitiesAtHalfTheErrorPredictTheNonlinearAnswer) {
+  const std::string path = std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d/samples/sample_000000.h5";
+  const auto sample = training::read_sample(path, false);
+  const surrogate::Emulator emulator(surrogate::synthetic::synthetic_model());
+  const std::size_t lv = emulator.model().chamber_index("LV");
+  const int steps = 800, J = 8;
+  training::SensitivityOptions o;
+  o.windows = J;
+  o.chambers = {"LV"};
+  o.biomarkers = {"EDV_LV", "ESV_LV"};
+  // An error of the shape the fits leave: too much residual tension early in filling, a late rise.
+  const std::vector<double> delta = {8e-3, -4e-3, 2e-2, 1e-2, 0.0, 0.0, 0.0, 5e-3};
+  auto error_at = [&](double scale) {
+    std::vector<std::vector<double>> base(emulator.model().chambers.size());
+    base[lv].resize(steps);
+    for (int k = 0; k < steps; ++k) base[lv][k] = scale * delta[training::sensitivity_window(k, steps, J)];
+    return base;
+  };
+  const auto at_fom = training::permissivity_sensitivity(emulator, sample.record.overrides, o);
+  const auto at_half = training::permissivity_sensitivity(emulator, sample.record.overrides, o, error_at(0.5));
+  ASSERT_TRUE(at_fom.ok() && at_half.ok());
+  const auto ov = training::sensitivity_overrides(sample.record.overrides, o);
+  auto run = [&](double scale) {
+    training::RuPermissivityOracle oracle(surrogate::emulated_case(emulator.model(), ov), emulator.model().dt);
+    const auto base = error_at(scale);
+    const auto r = training::perturbed_oracle_query(emulator, ov, oracle, steps, [&](std::size_t c, int k) { return base[c].empty() ? 0.0 : base[c][k]; }, {});
+    EXPECT_TRUE(r.converged);
+    return r.biomarkers.at("ESV_LV");
+  };
+  const double b0 = run(0.0), actual = run(1.0) / b0 - 1.0;
+  double linear = 0.0, midpoint = 0.0;
+  for (int j = 0; j < J; ++j) {
+    linear += at_fom.g[1 * J + j] * delta[j];
+    midpoint += at_half.g[1 * J + j] * delta[j];
+  }
+  std::printf("ESV_LV: closed loop %+.5f, predicted at the FOM %+.5f, at half the error %+.5f\n", actual, linear, midpoint);
+  EXPECT_LT(std::abs(midpoint - actual), 0.05 * std::abs(actual));
+  EXPECT_GT(std::abs(linear - actual), 4.0 * std::abs(midpoint - actual));
+}

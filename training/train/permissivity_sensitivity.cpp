@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/text_format.hpp"
 #include "surrogate/emulator_setup.hpp"
@@ -17,22 +18,32 @@ std::vector<std::string> sensitivity_overrides(const std::vector<std::string>& o
 }
 
 surrogate::QueryResult perturbed_oracle_query(const surrogate::Emulator& emulator, const std::vector<std::string>& overrides,
-                                              RuPermissivityOracle& oracle, int chamber, int steps,
-                                              const std::function<double(int k)>& added, const std::vector<double>& initial) {
+                                              RuPermissivityOracle& oracle, int steps,
+                                              const std::function<double(std::size_t c, int k)>& added,
+                                              const std::vector<double>& initial) {
   const double dt = emulator.model().dt;
   surrogate::QueryOptions o;
   o.initial_state = initial;
   o.prescribed_permissivity = [&](std::size_t c, double t, double lambda) {
     const double P = oracle(c, t, lambda);
-    if (static_cast<int>(c) != chamber || t == 0.0) return P;
-    return std::clamp(P + added(static_cast<int>(std::lround(t / dt) % steps)), 0.0, 1.0);
+    if (t == 0.0) return P;
+    return std::clamp(P + added(c, static_cast<int>(std::lround(t / dt) % steps)), 0.0, 1.0);
   };
   return emulator.query(overrides, o);
 }
 
+surrogate::QueryResult perturbed_oracle_query(const surrogate::Emulator& emulator, const std::vector<std::string>& overrides,
+                                              RuPermissivityOracle& oracle, int chamber, int steps,
+                                              const std::function<double(int k)>& added, const std::vector<double>& initial) {
+  return perturbed_oracle_query(
+      emulator, overrides, oracle, steps,
+      [&](std::size_t c, int k) { return static_cast<int>(c) == chamber ? added(k) : 0.0; }, initial);
+}
+
 PermissivitySensitivity permissivity_sensitivity(const surrogate::Emulator& emulator,
                                                  const std::vector<std::string>& overrides,
-                                                 const SensitivityOptions& options) {
+                                                 const SensitivityOptions& options,
+                                                 const std::vector<std::vector<double>>& base) {
   const auto start = std::chrono::steady_clock::now();
   const surrogate::EmulatorModel& model = emulator.model();
   const std::vector<std::string> ov = sensitivity_overrides(overrides, options);
@@ -41,11 +52,20 @@ PermissivitySensitivity permissivity_sensitivity(const surrogate::Emulator& emul
   const int steps = static_cast<int>(std::lround(ec.setup.circulation.T_HB / dt));
   std::vector<std::size_t> chamber_index;
   for (const auto& name : options.chambers) chamber_index.push_back(model.chamber_index(name));
-  // One run of the oracle, P̄ of `chamber` raised by `added` in `window` (chamber −1: none).
+  for (const auto& b : base) {
+    if (!b.empty() && b.size() != static_cast<std::size_t>(steps)) {
+      throw std::invalid_argument("permissivity_sensitivity: a base error needs one value per step of the beat");
+    }
+  }
+  // One run of the oracle with the base error, P̄ of `chamber` raised by `added` in `window` (chamber −1: none).
   auto run = [&](RuPermissivityOracle& oracle, int chamber, int window, double added, const std::vector<double>& initial) {
     return perturbed_oracle_query(
-        emulator, ov, oracle, chamber, steps,
-        [&](int k) { return sensitivity_window(k, steps, options.windows) == window ? added : 0.0; }, initial);
+        emulator, ov, oracle, steps,
+        [&](std::size_t c, int k) {
+          const double b = c < base.size() && !base[c].empty() ? base[c][static_cast<std::size_t>(k)] : 0.0;
+          return b + (static_cast<int>(c) == chamber && sensitivity_window(k, steps, options.windows) == window ? added : 0.0);
+        },
+        initial);
   };
   PermissivitySensitivity out;
   RuPermissivityOracle cold(ec, dt);

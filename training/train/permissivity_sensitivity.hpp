@@ -49,14 +49,25 @@ surrogate::QueryResult perturbed_oracle_query(const surrogate::Emulator& emulato
                                               RuPermissivityOracle& oracle, int chamber, int steps,
                                               const std::function<double(int k)>& added, const std::vector<double>& initial);
 
+/// As perturbed_oracle_query, with added(c, k) for every chamber c (model order).
+surrogate::QueryResult perturbed_oracle_query(const surrogate::Emulator& emulator, const std::vector<std::string>& overrides,
+                                              RuPermissivityOracle& oracle, int steps,
+                                              const std::function<double(std::size_t c, int k)>& added,
+                                              const std::vector<double>& initial);
+
 /// The overrides of every run of permissivity_sensitivity: `overrides` with the options' cycle
 /// tolerance and beat limit.
 std::vector<std::string> sensitivity_overrides(const std::vector<std::string>& overrides, const SensitivityOptions& options);
 
 /// The sensitivities of one sample of `emulator`'s case (its weights are not used). SolverError
 /// from a run that fails; an empty result when the oracle's run does not reach a limit cycle.
+/// `base` (per model chamber, per step of the beat; empty: none) is a P̄ error added in every run,
+/// the reference included: the sensitivities at the closed loop of an imperfect network instead of
+/// the FOM's (the relinearization of TrainSpec::biomarker_rounds). g stays relative to that
+/// reference's biomarkers.
 PermissivitySensitivity permissivity_sensitivity(const surrogate::Emulator& emulator,
                                                  const std::vector<std::string>& overrides,
-                                                 const SensitivityOptions& options);
+                                                 const SensitivityOptions& options,
+                                                 const std::vector<std::vector<double>>& base = {});
 
 }  // namespace heartemu::training

@@ -18,6 +18,7 @@
 #include "surrogate/compare.hpp"
 #include "surrogate/emulator_run.hpp"
 #include "surrogate/emulator_setup.hpp"
+#include "surrogate/latent_chamber.hpp"
 #include "training/dataset.hpp"
 #include "training/sample_file.hpp"
 #include "training/train/permissivity_sensitivity.hpp"
@@ -85,13 +86,16 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.biomarker_learning_rate = t["biomarker_learning_rate"].value_or(s.biomarker_learning_rate);
   s.initial_weights = t["initial_weights"].value_or(s.initial_weights);
   s.sensitivity_windows = t["sensitivity_windows"].value_or(s.sensitivity_windows);
+  s.biomarker_rounds = t["biomarker_rounds"].value_or(s.biomarker_rounds);
+  s.round_learning_rate = t["round_learning_rate"].value_or(s.round_learning_rate);
   if (const auto* a = t["sensitivity_chambers"].as_array()) {
     s.sensitivity_chambers.clear();
     for (const auto& v : *a) s.sensitivity_chambers.push_back(v.value_or(std::string()));
   }
-  if (s.biomarker_weight < 0.0 || s.sensitivity_windows < 1 || s.biomarker_iterations < 0 || s.biomarker_learning_rate <= 0.0) {
-    throw InputError(label + ": [training] biomarker_weight >= 0, biomarker_iterations >= 0, biomarker_learning_rate > 0 "
-                             "and sensitivity_windows >= 1");
+  if (s.biomarker_weight < 0.0 || s.sensitivity_windows < 1 || s.biomarker_iterations < 0 || s.biomarker_learning_rate <= 0.0 ||
+      s.biomarker_rounds < 1 || s.round_learning_rate <= 0.0) {
+    throw InputError(label + ": [training] biomarker_weight >= 0, biomarker_iterations >= 0, biomarker_learning_rate > 0, "
+                             "sensitivity_windows >= 1, biomarker_rounds >= 1 and round_learning_rate > 0");
   }
   if (s.closed_loop_rounds < 0 || s.closed_loop_iterations < 1 || s.relative_floor < 0.0 || s.relative_iterations < 1) {
     throw InputError(label + ": [training] closed_loop_rounds >= 0, closed_loop_iterations >= 1, relative_floor >= 0, "
@@ -528,6 +532,145 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
   }
 }
 
+/// The chamber whose network a biomarker's error is charged to in TrainSpec::biomarker_rounds: the
+/// ventricle of *_LV / *_RV, of its outflow valve for Qmax_AV / Qmax_PV; "" for none.
+std::string biomarker_owner(const std::string& b) {
+  if (b == "Qmax_AV") return "LV";
+  if (b == "Qmax_PV") return "RV";
+  const auto u = b.rfind('_');
+  return u == std::string::npos ? "" : b.substr(u + 1);
+}
+
+/// The P̄ error of chamber c's network on sample s's FOM trajectory, per step of the beat, as the fit's
+/// rollout forms it (train_torch.cpp): z from 0, warmup beats, then the beat scored.
+std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const ChamberTrajectories& tr, std::size_t s,
+                                         int warmup, double dt) {
+  const surrogate::EigenLatentRate rate(net);
+  const int m = net.latent, nf = tr.features, steps = tr.steps;
+  std::vector<double> z(m, 0.0), u(m + nf), out(2 * m), delta(steps, 0.0);
+  for (int w = 0; w <= warmup; ++w) {
+    for (int k = 0; k < steps; ++k) {
+      if (w == warmup) delta[k] = surrogate::permissivity_readout(z.data()) - tr.target[s * steps + k];
+      std::copy(z.begin(), z.end(), u.begin());
+      std::copy_n(tr.exogenous.begin() + (s * steps + k) * nf, nf, u.begin() + m);
+      rate.evaluate(u.data(), out.data());
+      surrogate::gated_update(net, out.data(), dt, z.data());
+    }
+  }
+  return delta;
+}
+
+/// TrainSpec::biomarker_rounds, one relinearization: for every training and validation sample that
+/// has sensitivities, the teacher-forced errors δ₀ of the current weights, the emulator's closed-
+/// loop errors e_b, and the sensitivities again with δ₀ added to the oracle; then
+/// tr.sensitivity = those g and tr.sensitivity_offset = e_b − Σ_c G_c·Aδ₀_c for the chamber's own
+/// biomarkers. A sample whose emulator or perturbed oracle does not reach a limit cycle keeps its
+/// previous round's terms.
+void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int round, std::ostream& progress) {
+  SensitivityOptions o;
+  o.windows = spec.sensitivity_windows;
+  o.chambers = spec.sensitivity_chambers;
+  std::vector<std::size_t> chamber_index;
+  for (const auto& name : o.chambers) chamber_index.push_back(set.model.chamber_index(name));
+  const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
+  const int steps = set.chambers[chamber_index.front()].steps;
+  std::vector<std::size_t> todo;
+  for (std::size_t s = 0; s < set.split.size(); ++s) {
+    const auto& g = set.chambers[chamber_index.front()].sensitivity;
+    if (set.split[s] == 2 || set.sample_index[s] < 0 || (s + 1) * per_chamber > g.size()) continue;
+    if (std::any_of(g.begin() + s * per_chamber, g.begin() + (s + 1) * per_chamber, [](double v) { return v != 0.0; })) {
+      todo.push_back(s);
+    }
+  }
+  progress << "train: biomarker round " << round << "/" << spec.biomarker_rounds << ": sensitivities of " << todo.size()
+           << " samples at the current network's closed loop\n" << std::flush;
+  struct Result {
+    bool ok = false;
+    std::vector<double> g, error, linear;  // [chamber][biomarker][window], [biomarker], [biomarker]
+  };
+  std::vector<Result> results(todo.size());
+  std::mutex mutex;
+  std::size_t next = 0, done = 0;
+  auto work = [&]() {
+    const surrogate::Emulator emulator(set.model);
+    for (;;) {
+      std::size_t i = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (next == todo.size()) return;
+        i = next++;
+      }
+      const std::size_t s = todo[i];
+      Result& r = results[i];
+      std::vector<std::vector<double>> base(set.model.chambers.size());
+      for (std::size_t c = 0; c < base.size(); ++c) {
+        base[c] = teacher_forced_error(set.model.chambers[c], set.chambers[c], s, spec.warmup_beats, set.model.dt);
+      }
+      try {
+        const auto q = emulator.query(sensitivity_overrides(set.overrides[s], o), {});
+        const auto g = permissivity_sensitivity(emulator, set.overrides[s], o, base);
+        if (q.converged && g.ok()) {
+          r.ok = true;
+          r.g = g.g;
+          r.error.resize(nb);
+          r.linear.assign(nb, 0.0);
+          for (std::size_t b = 0; b < nb; ++b) {
+            r.error[b] = q.biomarkers.at(o.biomarkers[b]) / set.biomarkers[s].at(o.biomarkers[b]) - 1.0;
+          }
+          for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
+            std::vector<double> mean(J, 0.0), count(J, 0.0);
+            for (int k = 0; k < steps; ++k) {
+              const std::size_t j = static_cast<std::size_t>(sensitivity_window(k, steps, o.windows));
+              mean[j] += base[chamber_index[ci]][k];
+              count[j] += 1.0;
+            }
+            for (std::size_t b = 0; b < nb; ++b) {
+              for (std::size_t j = 0; j < J; ++j) r.linear[b] += r.g[ci * per_chamber + b * J + j] * mean[j] / count[j];
+            }
+          }
+        }
+      } catch (const SolverError&) {  // keeps the previous round's terms (said below)
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      if (!r.ok) {
+        progress << "train: round " << round << " sample " << set.sample_index[s]
+                 << ": no limit cycle of the emulator or the perturbed oracle; previous terms kept\n" << std::flush;
+      } else if (done % 10 == 0 || done == todo.size()) {
+        progress << "train: round " << round << " sensitivities " << done << "/" << todo.size() << "\n" << std::flush;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, spec.threads); ++t) pool.emplace_back(work);
+  for (auto& th : pool) th.join();
+  // Install, and say how large the closed-loop errors are and how much of them is not linear.
+  std::vector<double> worst(nb, 0.0), worst_rest(nb, 0.0);
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const Result& r = results[i];
+    if (!r.ok) continue;
+    const std::size_t s = todo[i];
+    for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
+      ChamberTrajectories& tr = set.chambers[chamber_index[ci]];
+      std::copy(r.g.begin() + ci * per_chamber, r.g.begin() + (ci + 1) * per_chamber, tr.sensitivity.begin() + s * per_chamber);
+      tr.sensitivity_offset.resize(set.split.size() * nb, 0.0);
+      for (std::size_t b = 0; b < nb; ++b) {
+        const bool own = biomarker_owner(o.biomarkers[b]) == o.chambers[ci];
+        tr.sensitivity_offset[s * nb + b] = own ? r.error[b] - r.linear[b] : 0.0;
+      }
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      worst[b] = std::max(worst[b], std::abs(r.error[b]));
+      worst_rest[b] = std::max(worst_rest[b], std::abs(r.error[b] - r.linear[b]));
+    }
+  }
+  progress << "train: round " << round << ": closed-loop errors of the training and validation samples, max rel:";
+  for (std::size_t b = 0; b < nb; ++b) progress << " " << o.biomarkers[b] << " " << format_number(100.0 * worst[b]) << "%";
+  progress << "; not explained by the linear terms:";
+  for (std::size_t b = 0; b < nb; ++b) progress << " " << o.biomarkers[b] << " " << format_number(100.0 * worst_rest[b]) << "%";
+  progress << "\n" << std::flush;
+}
+
 }  // namespace
 
 surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
@@ -558,6 +701,14 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     biomarker_spec.learning_rate = spec.biomarker_learning_rate;
     progress << "train: biomarker fine-tuning (weight " << format_number(spec.biomarker_weight) << ")\n";
     report = fit_chambers(biomarker_spec, set, progress, out_path + ".checkpoint");
+    TrainSpec round_spec = biomarker_spec;
+    round_spec.learning_rate = spec.round_learning_rate;
+    for (int round = 2; round <= spec.biomarker_rounds; ++round) {
+      relinearize_sensitivities(spec, set, round, progress);
+      const TrainReport r = fit_chambers(round_spec, set, progress, out_path + ".checkpoint", true);
+      for (const auto& [k, v] : r.final_loss) report.final_loss[k] = v;
+      report.wall_seconds += r.wall_seconds;
+    }
   }
   if (spec.relative_floor > 0.0) {
     TrainSpec relative_spec = spec;
@@ -591,6 +742,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
                 {"train_samples", std::to_string(counts[0] - augmented)},
                 {"augmented_trajectories", std::to_string(augmented)},
                 {"closed_loop_rounds", std::to_string(spec.closed_loop_rounds)},
+                {"biomarker_rounds", std::to_string(spec.biomarker_weight > 0.0 ? spec.biomarker_rounds : 0)},
                 {"closed_loop_trajectories",
                  std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented)},
                 {"validation_samples", std::to_string(counts[1])},

@@ -89,6 +89,19 @@ struct TrainSpec {
   double biomarker_learning_rate = 5e-3;
   int sensitivity_windows = 16;
   std::vector<std::string> sensitivity_chambers{"LV", "RV"};
+  /// Rounds of the biomarker stage (>= 1). Round 1 linearizes the closed loop at the FOM, as above.
+  /// Each later round relinearizes it at the current network (Gauss-Newton on the closed-loop
+  /// biomarker errors of the training samples): the sensitivities are measured again with the
+  /// network's teacher-forced P̄ errors δ₀ of every chamber added to the oracle, and the term
+  /// becomes r = G·Aδ + [b is the chamber's own] (e_b − Σ_c G_c·Aδ₀_c), e_b the emulator's closed-
+  /// loop error: the part the linear terms do not explain (the nonlinear response, about as large
+  /// as the linear one at the shipped errors; docs/emulators.md §7, item 13) goes to the chamber
+  /// whose biomarker it is (LV: *_LV and Qmax_AV, RV: *_RV and Qmax_PV). Then biomarker_iterations
+  /// more of the fine-tuning at round_learning_rate (smaller: Adam's first steps from trained weights
+  /// at biomarker_learning_rate undo more than a round gains), of the sensitivity chambers only.
+  /// Not cached (they depend on the weights).
+  int biomarker_rounds = 1;
+  double round_learning_rate = 1e-3;
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
   /// A model file whose chamber weights start the fit (same chambers, inputs and layer shapes, e.g.
@@ -111,6 +124,9 @@ struct ChamberTrajectories {
   /// g of permissivity_sensitivity.hpp, [sample][biomarker][window]; samples past its end and rows of
   /// zeros have no biomarker term. Empty: none for this chamber.
   std::vector<double> sensitivity;
+  /// The constant part of the biomarker term, [sample][biomarker] (TrainSpec::biomarker_rounds;
+  /// empty or zeros in round 1).
+  std::vector<double> sensitivity_offset;
   int sensitivity_biomarkers = 0;
   int sensitivity_windows = 0;
 };
@@ -134,9 +150,10 @@ struct TrainReport {
   double wall_seconds = 0.0;
 };
 
-/// Fits the weights of set.model in place (libtorch, train_torch.cpp).
+/// Fits the weights of set.model in place (libtorch, train_torch.cpp); with sensitivity_chambers_only
+/// the chambers without sensitivities keep their weights (and have no entry in the report).
 TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& progress,
-                         const std::string& checkpoint_path);
+                         const std::string& checkpoint_path, bool sensitivity_chambers_only = false);
 
 /// The whole command: build, fit, closed-loop errors (validation, test split, `test_dataset` if
 /// given), save. Returns the model.

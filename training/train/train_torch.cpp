@@ -111,9 +111,10 @@ void export_net(const Net& n, surrogate::ChamberNet& net) {
 
 /// One split's samples: exogenous inputs [steps, batch, features], target P̄ [steps, batch], and for the
 /// biomarker term (TrainSpec::biomarker_weight) the sensitivities G [batch, biomarkers, windows] with
-/// the window-mean matrix A [windows, steps] and the number of samples that have them.
+/// the window-mean matrix A [windows, steps], the offsets O [batch, biomarkers] and the number of
+/// samples that have them.
 struct Batch {
-  Tensor ext, target, G, A;
+  Tensor ext, target, G, A, O;
   double with_sensitivity = 0.0;
   bool defined() const { return ext.defined(); }
 };
@@ -143,6 +144,13 @@ Batch gather(const ChamberTrajectories& tr, const std::vector<int>& split, int w
   }
   if (b.with_sensitivity == 0.0) return b;
   b.G = torch::from_blob(g.data(), {static_cast<int64_t>(idx.size()), nb, J}, kF64).clone();
+  std::vector<double> offset(idx.size() * nb, 0.0);
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    const std::size_t from = static_cast<std::size_t>(idx[i] * nb);
+    if (from + nb > tr.sensitivity_offset.size()) continue;
+    std::copy(tr.sensitivity_offset.begin() + from, tr.sensitivity_offset.begin() + from + nb, offset.begin() + i * nb);
+  }
+  b.O = torch::from_blob(offset.data(), {static_cast<int64_t>(idx.size()), nb}, kF64).clone();
   std::vector<double> a(J * tr.steps, 0.0), count(J, 0.0);
   for (int k = 0; k < tr.steps; ++k) count[sensitivity_window(k, tr.steps, static_cast<int>(J))] += 1.0;
   for (int k = 0; k < tr.steps; ++k) {
@@ -155,7 +163,8 @@ Batch gather(const ChamberTrajectories& tr, const std::vector<int>& split, int w
 
 }  // namespace
 
-TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& progress, const std::string& checkpoint_path) {
+TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& progress, const std::string& checkpoint_path,
+                         bool sensitivity_chambers_only) {
   const auto start = std::chrono::steady_clock::now();
   torch::set_num_threads(1);
   TrainReport report;
@@ -177,6 +186,7 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
   auto fit_one = [&](std::size_t c) {
     surrogate::ChamberNet& net = set.model.chambers[c];
     const ChamberTrajectories& tr = set.chambers[c];
+    if (sensitivity_chambers_only && tr.sensitivity.empty()) return;
     const Batch train = gather(tr, set.split, 0);
     const Batch validation = gather(tr, set.split, 1);
     const bool has_val = validation.defined();
@@ -185,7 +195,7 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
     // Squared error of P̄, optionally relative: (P̂ − P)/(P + floor) weighs the relaxed phases, where a
     // small absolute error is a large share of the wall stress (TrainSpec::relative_floor); plus the
     // biomarker term (TrainSpec::biomarker_weight): the closed-loop relative biomarker errors the P̄
-    // error predicts through the sensitivities, r = G · (A δ).
+    // error predicts through the sensitivities, r = O + G · (A δ) (O: TrainSpec::biomarker_rounds).
     auto loss_of = [&](const Net& nn, const Batch& b) {
       const Tensor d = rollout(nn, b.ext, spec.warmup_beats, dt, tau) - b.target;
       Tensor loss = spec.relative_floor <= 0.0
@@ -193,7 +203,7 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
                         : torch::mean(torch::square(d / (b.target.abs() + spec.relative_floor))) *
                               (spec.relative_floor * spec.relative_floor);
       if (spec.biomarker_weight > 0.0 && b.G.defined()) {
-        const Tensor r = torch::einsum("bkj,jb->bk", {b.G, torch::matmul(b.A, d)});
+        const Tensor r = b.O + torch::einsum("bkj,jb->bk", {b.G, torch::matmul(b.A, d)});
         loss = loss + spec.biomarker_weight * torch::sum(torch::square(r)) / (b.with_sensitivity * b.G.size(1));
       }
       return loss;
