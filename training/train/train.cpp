@@ -3,9 +3,11 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -414,6 +416,22 @@ void start_from_weights(TrainingSet& set, const std::string& path) {
   }
 }
 
+/// Calls work(emulator, i) for i = 0 .. n−1 over `threads` threads, each with its own Emulator of
+/// `model` (the network scratch is per emulator); work returns false to stop the others.
+void for_each_sample_parallel(const surrogate::EmulatorModel& model, std::size_t n, int threads,
+                              const std::function<bool(const surrogate::Emulator&, std::size_t)>& work) {
+  std::atomic<std::size_t> next{0};
+  auto run = [&]() {
+    const surrogate::Emulator emulator(model);
+    for (std::size_t i = next++; i < n; i = next++) {
+      if (!work(emulator, i)) next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(run);
+  for (auto& th : pool) th.join();
+}
+
 /// The first line of MODEL.sensitivity.csv: what the stored sensitivities were measured for.
 std::string sensitivity_key(const TrainingSet& set, const SensitivityOptions& o) {
   std::string key = "# heartemu permissivity sensitivities v1; design " + set.model.dataset.at("design_sha256") + "; case " +
@@ -481,40 +499,29 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
     progress << "train: permissivity sensitivities of " << todo.size() << " samples (" << 1 + 1 + o.chambers.size() * J
              << " RU-oracle runs each; kept in " << cache << ")\n" << std::flush;
     std::mutex mutex;
-    std::size_t next = 0, done = 0;
+    std::size_t done = 0;
     std::string input_error;  // an InputError of a worker, rethrown after the join
-    auto work = [&]() {
-      const surrogate::Emulator emulator(set.model);
-      for (;;) {
-        std::size_t s = 0;
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (next == todo.size()) return;
-          s = todo[next++];
-        }
-        PermissivitySensitivity r;
-        try {
-          r = permissivity_sensitivity(emulator, set.overrides[s], o);
-        } catch (const SolverError&) {  // no sensitivities: the sample gets no biomarker term (said below)
-        } catch (const InputError& e) {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (input_error.empty()) input_error = e.what();
-          next = todo.size();
-          return;
-        }
+    for_each_sample_parallel(set.model, todo.size(), spec.threads, [&](const surrogate::Emulator& emulator, std::size_t i) {
+      const std::size_t s = todo[i];
+      PermissivitySensitivity r;
+      try {
+        r = permissivity_sensitivity(emulator, set.overrides[s], o);
+      } catch (const SolverError&) {  // no sensitivities: the sample gets no biomarker term (said below)
+      } catch (const InputError& e) {
         std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-        progress << "train: sensitivities " << done << "/" << todo.size() << ": sample " << set.sample_index[s]
-                 << (r.ok() ? " (" + std::to_string(r.base_beats) + " beats to the limit cycle, " +
-                                  format_number(r.wall_seconds) + " s)"
-                            : " has no oracle limit cycle: no biomarker term")
-                 << "\n" << std::flush;
-        rows[set.sample_index[s]] = r.ok() ? r.g : std::vector<double>(o.chambers.size() * per_chamber, 0.0);
+        if (input_error.empty()) input_error = e.what();
+        return false;
       }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < std::max(1, spec.threads); ++t) pool.emplace_back(work);
-    for (auto& th : pool) th.join();
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      progress << "train: sensitivities " << done << "/" << todo.size() << ": sample " << set.sample_index[s]
+               << (r.ok() ? " (" + std::to_string(r.base_beats) + " beats to the limit cycle, " +
+                                format_number(r.wall_seconds) + " s)"
+                          : " has no oracle limit cycle: no biomarker term")
+               << "\n" << std::flush;
+      rows[set.sample_index[s]] = r.ok() ? r.g : std::vector<double>(o.chambers.size() * per_chamber, 0.0);
+      return true;
+    });
     if (!input_error.empty()) throw InputError(input_error);
     write_sensitivity_cache(cache, key, rows);
   }
@@ -590,60 +597,49 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
   };
   std::vector<Result> results(todo.size());
   std::mutex mutex;
-  std::size_t next = 0, done = 0;
-  auto work = [&]() {
-    const surrogate::Emulator emulator(set.model);
-    for (;;) {
-      std::size_t i = 0;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (next == todo.size()) return;
-        i = next++;
-      }
-      const std::size_t s = todo[i];
-      Result& r = results[i];
-      std::vector<std::vector<double>> base(set.model.chambers.size());
-      for (std::size_t c = 0; c < base.size(); ++c) {
-        base[c] = teacher_forced_error(set.model.chambers[c], set.chambers[c], s, spec.warmup_beats, set.model.dt);
-      }
-      try {
-        const auto q = emulator.query(sensitivity_overrides(set.overrides[s], o), {});
-        const auto g = permissivity_sensitivity(emulator, set.overrides[s], o, base);
-        if (q.converged && g.ok()) {
-          r.ok = true;
-          r.g = g.g;
-          r.error.resize(nb);
-          r.linear.assign(nb, 0.0);
-          for (std::size_t b = 0; b < nb; ++b) {
-            r.error[b] = q.biomarkers.at(o.biomarkers[b]) / set.biomarkers[s].at(o.biomarkers[b]) - 1.0;
+  std::size_t done = 0;
+  for_each_sample_parallel(set.model, todo.size(), spec.threads, [&](const surrogate::Emulator& emulator, std::size_t i) {
+    const std::size_t s = todo[i];
+    Result& r = results[i];
+    std::vector<std::vector<double>> base(set.model.chambers.size());
+    for (std::size_t c = 0; c < base.size(); ++c) {
+      base[c] = teacher_forced_error(set.model.chambers[c], set.chambers[c], s, spec.warmup_beats, set.model.dt);
+    }
+    try {
+      const auto q = emulator.query(sensitivity_overrides(set.overrides[s], o), {});
+      const auto g = permissivity_sensitivity(emulator, set.overrides[s], o, base);
+      if (q.converged && g.ok()) {
+        r.ok = true;
+        r.g = g.g;
+        r.error.resize(nb);
+        r.linear.assign(nb, 0.0);
+        for (std::size_t b = 0; b < nb; ++b) {
+          r.error[b] = q.biomarkers.at(o.biomarkers[b]) / set.biomarkers[s].at(o.biomarkers[b]) - 1.0;
+        }
+        for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
+          std::vector<double> mean(J, 0.0), count(J, 0.0);
+          for (int k = 0; k < steps; ++k) {
+            const std::size_t j = static_cast<std::size_t>(sensitivity_window(k, steps, o.windows));
+            mean[j] += base[chamber_index[ci]][k];
+            count[j] += 1.0;
           }
-          for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
-            std::vector<double> mean(J, 0.0), count(J, 0.0);
-            for (int k = 0; k < steps; ++k) {
-              const std::size_t j = static_cast<std::size_t>(sensitivity_window(k, steps, o.windows));
-              mean[j] += base[chamber_index[ci]][k];
-              count[j] += 1.0;
-            }
-            for (std::size_t b = 0; b < nb; ++b) {
-              for (std::size_t j = 0; j < J; ++j) r.linear[b] += r.g[ci * per_chamber + b * J + j] * mean[j] / count[j];
-            }
+          for (std::size_t b = 0; b < nb; ++b) {
+            for (std::size_t j = 0; j < J; ++j) r.linear[b] += r.g[ci * per_chamber + b * J + j] * mean[j] / count[j];
           }
         }
-      } catch (const SolverError&) {  // keeps the previous round's terms (said below)
       }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      if (!r.ok) {
-        progress << "train: round " << round << " sample " << set.sample_index[s]
-                 << ": no limit cycle of the emulator or the perturbed oracle; previous terms kept\n" << std::flush;
-      } else if (done % 10 == 0 || done == todo.size()) {
-        progress << "train: round " << round << " sensitivities " << done << "/" << todo.size() << "\n" << std::flush;
-      }
+    } catch (const SolverError&) {  // keeps the previous round's terms (said below)
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, spec.threads); ++t) pool.emplace_back(work);
-  for (auto& th : pool) th.join();
+    std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    if (!r.ok) {
+      progress << "train: round " << round << " sample " << set.sample_index[s]
+               << ": no limit cycle of the emulator or the perturbed oracle; previous terms kept\n" << std::flush;
+    } else if (done % 10 == 0 || done == todo.size()) {
+      progress << "train: round " << round << " sensitivities " << done << "/" << todo.size() << "\n" << std::flush;
+    }
+    return true;
+  });
   // Install, and say how large the closed-loop errors are and how much of them is not linear.
   std::vector<double> worst(nb, 0.0), worst_rest(nb, 0.0);
   for (std::size_t i = 0; i < todo.size(); ++i) {
