@@ -567,6 +567,46 @@ std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const
   return delta;
 }
 
+/// One sample's terms of a biomarker round (relinearize_sensitivities): the sensitivities at the
+/// closed loop with the current network's teacher-forced errors δ₀ added to the oracle, the
+/// emulator's closed-loop errors e_b and the linear prediction Σ_c G_c·Aδ₀_c. ok = false when the
+/// emulator or the perturbed oracle does not reach a limit cycle.
+struct RoundTerms {
+  bool ok = false;
+  std::vector<double> g, error, linear;  // [chamber][biomarker][window], [biomarker], [biomarker]
+};
+
+RoundTerms round_terms(const surrogate::Emulator& emulator, const TrainingSet& set, std::size_t s, const SensitivityOptions& o,
+                       const std::vector<std::size_t>& chamber_index, int warmup_beats) {
+  const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
+  const int steps = set.chambers[chamber_index.front()].steps;
+  std::vector<std::vector<double>> base(set.model.chambers.size());
+  for (std::size_t c = 0; c < base.size(); ++c) {
+    base[c] = teacher_forced_error(set.model.chambers[c], set.chambers[c], s, warmup_beats, set.model.dt);
+  }
+  RoundTerms r;
+  const auto q = emulator.query(sensitivity_overrides(set.overrides[s], o), {});
+  const auto g = permissivity_sensitivity(emulator, set.overrides[s], o, base);
+  if (!q.converged || !g.ok()) return r;
+  r.ok = true;
+  r.g = g.g;
+  r.error.resize(nb);
+  r.linear.assign(nb, 0.0);
+  for (std::size_t b = 0; b < nb; ++b) r.error[b] = q.biomarkers.at(o.biomarkers[b]) / set.biomarkers[s].at(o.biomarkers[b]) - 1.0;
+  for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
+    std::vector<double> mean(J, 0.0), count(J, 0.0);
+    for (int k = 0; k < steps; ++k) {
+      const std::size_t j = static_cast<std::size_t>(sensitivity_window(k, steps, o.windows));
+      mean[j] += base[chamber_index[ci]][k];
+      count[j] += 1.0;
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      for (std::size_t j = 0; j < J; ++j) r.linear[b] += r.g[ci * per_chamber + b * J + j] * mean[j] / count[j];
+    }
+  }
+  return r;
+}
+
 /// TrainSpec::biomarker_rounds, one relinearization: for every training and validation sample that
 /// has sensitivities, the teacher-forced errors δ₀ of the current weights, the emulator's closed-
 /// loop errors e_b, and the sensitivities again with δ₀ added to the oracle; then
@@ -580,7 +620,6 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
   std::vector<std::size_t> chamber_index;
   for (const auto& name : o.chambers) chamber_index.push_back(set.model.chamber_index(name));
   const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
-  const int steps = set.chambers[chamber_index.front()].steps;
   std::vector<std::size_t> todo;
   for (std::size_t s = 0; s < set.split.size(); ++s) {
     const auto& g = set.chambers[chamber_index.front()].sensitivity;
@@ -591,43 +630,14 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
   }
   progress << "train: biomarker round " << round << "/" << spec.biomarker_rounds << ": sensitivities of " << todo.size()
            << " samples at the current network's closed loop\n" << std::flush;
-  struct Result {
-    bool ok = false;
-    std::vector<double> g, error, linear;  // [chamber][biomarker][window], [biomarker], [biomarker]
-  };
-  std::vector<Result> results(todo.size());
+  std::vector<RoundTerms> results(todo.size());
   std::mutex mutex;
   std::size_t done = 0;
   for_each_sample_parallel(set.model, todo.size(), spec.threads, [&](const surrogate::Emulator& emulator, std::size_t i) {
     const std::size_t s = todo[i];
-    Result& r = results[i];
-    std::vector<std::vector<double>> base(set.model.chambers.size());
-    for (std::size_t c = 0; c < base.size(); ++c) {
-      base[c] = teacher_forced_error(set.model.chambers[c], set.chambers[c], s, spec.warmup_beats, set.model.dt);
-    }
+    RoundTerms& r = results[i];
     try {
-      const auto q = emulator.query(sensitivity_overrides(set.overrides[s], o), {});
-      const auto g = permissivity_sensitivity(emulator, set.overrides[s], o, base);
-      if (q.converged && g.ok()) {
-        r.ok = true;
-        r.g = g.g;
-        r.error.resize(nb);
-        r.linear.assign(nb, 0.0);
-        for (std::size_t b = 0; b < nb; ++b) {
-          r.error[b] = q.biomarkers.at(o.biomarkers[b]) / set.biomarkers[s].at(o.biomarkers[b]) - 1.0;
-        }
-        for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
-          std::vector<double> mean(J, 0.0), count(J, 0.0);
-          for (int k = 0; k < steps; ++k) {
-            const std::size_t j = static_cast<std::size_t>(sensitivity_window(k, steps, o.windows));
-            mean[j] += base[chamber_index[ci]][k];
-            count[j] += 1.0;
-          }
-          for (std::size_t b = 0; b < nb; ++b) {
-            for (std::size_t j = 0; j < J; ++j) r.linear[b] += r.g[ci * per_chamber + b * J + j] * mean[j] / count[j];
-          }
-        }
-      }
+      r = round_terms(emulator, set, s, o, chamber_index, spec.warmup_beats);
     } catch (const SolverError&) {  // keeps the previous round's terms (said below)
     }
     std::lock_guard<std::mutex> lock(mutex);
@@ -643,7 +653,7 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
   // Install, and say how large the closed-loop errors are and how much of them is not linear.
   std::vector<double> worst(nb, 0.0), worst_rest(nb, 0.0);
   for (std::size_t i = 0; i < todo.size(); ++i) {
-    const Result& r = results[i];
+    const RoundTerms& r = results[i];
     if (!r.ok) continue;
     const std::size_t s = todo[i];
     for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
