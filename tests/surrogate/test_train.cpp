@@ -180,7 +180,8 @@ TEST(Train, ClosedLoopRoundsContinueTheFitOnTheEmulatorsOwnTrajectories) {
 // The biomarker term (TrainSpec::biomarker_weight, permissivity_sensitivity.hpp): the sensitivities
 // are measured once per dataset sample, kept beside the model and reused; their LV profile has the
 // physical sign and shape (more LV permissivity → smaller ESV_LV, most of all in the first half of
-// the beat, which holds the LV's filling: docs/emulators.md §7); initial_weights restarts from a fit.
+// the beat, which holds the LV's filling: docs/emulators.md §7); a second round (biomarker_rounds)
+// relinearizes and fine-tunes the sensitivity chambers only; initial_weights restarts from a fit.
 TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceRelinearizesInRoundsAndInitialWeightsRestartAFit) {
   auto spec = training::parse_train_spec(std::string(kSpec) +
                                              "biomarker_weight = 1.0\nbiomarker_iterations = 2\n"
