@@ -80,6 +80,15 @@ TEST(Train, BuildsNormalizedTrajectories) {
   std::string negative(kSpec);
   negative.replace(negative.find("[emulator]"), 10, "[emulator]\ndrive_scale = -1.0");
   EXPECT_THROW(training::parse_train_spec(negative, "toy.toml"), heartemu::InputError);
+  // A chamber's own latent size ([chambers.X] latent) replaces [emulator] latent for that chamber only.
+  std::string own(kSpec);
+  own.replace(own.find("[chambers.RV]"), 13, "[chambers.RV]\nlatent = 3");
+  const auto own_set = training::build_training_set(training::parse_train_spec(own, "toy.toml"), dataset());
+  for (const auto& net : own_set.model.chambers) EXPECT_EQ(net.latent, net.name == "RV" ? 3 : 2) << net.name;
+  EXPECT_EQ(own_set.chambers[3].features, set.chambers[3].features);  // the same exogenous inputs
+  std::string bad_latent(kSpec);
+  bad_latent.replace(bad_latent.find("[chambers.RV]"), 13, "[chambers.RV]\nlatent = -1");
+  EXPECT_THROW(training::parse_train_spec(bad_latent, "toy.toml"), heartemu::InputError);
 }
 
 TEST(Train, RelativeLossFitsToo) {

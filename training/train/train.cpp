@@ -119,6 +119,8 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
       for (const auto& [k, w] : *a) cs.spread.push_back({std::string(k.str()), w.value_or(1.0)});
     }
     cs.segments_key = (*c)["segments_key"].value_or(std::string());
+    cs.latent = (*c)["latent"].value_or(0);
+    if (cs.latent < 0) throw InputError(label + ": chambers." + std::string(name.str()) + ".latent must be >= 1 (or absent)");
     if ((*c).contains("tension_key")) {
       throw InputError(label + ": chambers." + std::string(name.str()) +
                        ".tension_key: removed in format 2 (the crossbridge parameters, a_XB included, are exact inputs)");
@@ -253,7 +255,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     net.spread = it->second.spread;
     net.segments_key = it->second.segments_key;
     net.decays = spec.decays;
-    net.latent = spec.latent;
+    net.latent = it->second.latent > 0 ? it->second.latent : spec.latent;
     net.harmonics = spec.harmonics;
     net.time_scale = spec.time_scale;
     m.chambers.push_back(net);

@@ -29,6 +29,7 @@ struct ChamberTrainSpec {
   std::vector<surrogate::ActivationTerm> activation;
   std::vector<surrogate::ActivationTerm> spread;
   std::string segments_key;
+  int latent = 0;  ///< latent states of this chamber ([chambers.X] latent); 0 = TrainSpec::latent
 };
 
 struct TrainSpec {
