@@ -159,15 +159,12 @@ TEST(PermissivitySensitivity, AnErrorThatChangesSignWithinAWindowNeedsFinerWindo
   ASSERT_TRUE(g.ok());
   auto predicted = [&](int windows) {
     const std::size_t esv = 1;  // o.biomarkers[1]
-    std::vector<double> mean(windows, 0.0), count(windows, 0.0), gw(windows, 0.0);
-    for (int k = 0; k < steps; ++k) {
-      const int j = training::sensitivity_window(k, steps, windows);
-      mean[j] += delta(k);
-      count[j] += 1.0;
-    }
+    std::vector<double> values(steps), gw(windows, 0.0);
+    for (int k = 0; k < steps; ++k) values[k] = delta(k);
+    const std::vector<double> mean = training::window_means(values, windows);
     for (int j = 0; j < 80; ++j) gw[j * windows / 80] += g.g[esv * 80 + j];
     double p = 0.0;
-    for (int j = 0; j < windows; ++j) p += gw[j] * mean[j] / count[j];
+    for (int j = 0; j < windows; ++j) p += gw[j] * mean[j];
     return p;
   };
   const double b0 = reference.biomarkers.at("ESV_LV");

@@ -10,6 +10,18 @@
 
 namespace heartemu::training {
 
+std::vector<double> window_means(const std::vector<double>& values, int windows) {
+  const int steps = static_cast<int>(values.size());
+  std::vector<double> mean(static_cast<std::size_t>(windows), 0.0), count(static_cast<std::size_t>(windows), 0.0);
+  for (int k = 0; k < steps; ++k) {
+    const std::size_t j = static_cast<std::size_t>(sensitivity_window(k, steps, windows));
+    mean[j] += values[static_cast<std::size_t>(k)];
+    count[j] += 1.0;
+  }
+  for (std::size_t j = 0; j < mean.size(); ++j) mean[j] /= std::max(count[j], 1.0);
+  return mean;
+}
+
 std::vector<std::string> sensitivity_overrides(const std::vector<std::string>& overrides, const SensitivityOptions& options) {
   std::vector<std::string> ov = overrides;
   ov.push_back("circulation.cycle_tolerance=" + format_number(options.cycle_tolerance));

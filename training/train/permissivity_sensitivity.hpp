@@ -34,6 +34,10 @@ struct SensitivityOptions {
 /// Window of the step whose P̄ is the one at time t = k dt of the beat (k = 0 .. steps−1).
 inline int sensitivity_window(int k, int steps, int windows) { return static_cast<int>((static_cast<long>(k) * windows) / steps); }
 
+/// The mean of values[k] (k = 0 .. values.size()−1, the steps of a beat) over each of `windows`
+/// windows: what the first-order model Σ_j g_j mean_j(δ) multiplies g with.
+std::vector<double> window_means(const std::vector<double>& values, int windows);
+
 struct PermissivitySensitivity {
   std::vector<double> g;  ///< [chamber (options order)][biomarker][window]; empty: no limit cycle
   int base_beats = 0;     ///< beats of the cold run to the limit cycle

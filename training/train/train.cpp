@@ -434,6 +434,14 @@ void for_each_sample_parallel(const surrogate::EmulatorModel& model, std::size_t
   for (auto& th : pool) th.join();
 }
 
+/// The sensitivity options of a spec's biomarker term (windows and chambers; the rest default).
+SensitivityOptions sensitivity_options(const TrainSpec& spec) {
+  SensitivityOptions o;
+  o.windows = spec.sensitivity_windows;
+  o.chambers = spec.sensitivity_chambers;
+  return o;
+}
+
 /// The first line of MODEL.sensitivity.csv: what the stored sensitivities were measured for.
 std::string sensitivity_key(const TrainingSet& set, const SensitivityOptions& o) {
   std::string key = "# heartemu permissivity sensitivities v1; design " + set.model.dataset.at("design_sha256") + "; case " +
@@ -482,9 +490,7 @@ void write_sensitivity_cache(const std::string& cache, const std::string& key, c
 /// measured for the training and validation samples that reached a limit cycle, or read back from
 /// `cache` when it holds them for the same dataset and options; written there after measuring.
 void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::string& cache, std::ostream& progress) {
-  SensitivityOptions o;
-  o.windows = spec.sensitivity_windows;
-  o.chambers = spec.sensitivity_chambers;
+  const SensitivityOptions o = sensitivity_options(spec);
   std::vector<std::size_t> chamber_index;  // sensitivity chamber -> model chamber ([training] sensitivity_chambers)
   for (const auto& name : o.chambers) chamber_index.push_back(set.model.chamber_index(name));
   const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
@@ -581,7 +587,6 @@ struct RoundTerms {
 RoundTerms round_terms(const surrogate::Emulator& emulator, const TrainingSet& set, std::size_t s, const SensitivityOptions& o,
                        const std::vector<std::size_t>& chamber_index, int warmup_beats) {
   const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
-  const int steps = set.chambers[chamber_index.front()].steps;
   std::vector<std::vector<double>> base(set.model.chambers.size());
   for (std::size_t c = 0; c < base.size(); ++c) {
     base[c] = teacher_forced_error(set.model.chambers[c], set.chambers[c], s, warmup_beats, set.model.dt);
@@ -596,14 +601,9 @@ RoundTerms round_terms(const surrogate::Emulator& emulator, const TrainingSet& s
   r.linear.assign(nb, 0.0);
   for (std::size_t b = 0; b < nb; ++b) r.error[b] = q.biomarkers.at(o.biomarkers[b]) / set.biomarkers[s].at(o.biomarkers[b]) - 1.0;
   for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
-    std::vector<double> mean(J, 0.0), count(J, 0.0);
-    for (int k = 0; k < steps; ++k) {
-      const std::size_t j = static_cast<std::size_t>(sensitivity_window(k, steps, o.windows));
-      mean[j] += base[chamber_index[ci]][k];
-      count[j] += 1.0;
-    }
+    const std::vector<double> mean = window_means(base[chamber_index[ci]], o.windows);
     for (std::size_t b = 0; b < nb; ++b) {
-      for (std::size_t j = 0; j < J; ++j) r.linear[b] += r.g[ci * per_chamber + b * J + j] * mean[j] / count[j];
+      for (std::size_t j = 0; j < J; ++j) r.linear[b] += r.g[ci * per_chamber + b * J + j] * mean[j];
     }
   }
   return r;
@@ -616,9 +616,7 @@ RoundTerms round_terms(const surrogate::Emulator& emulator, const TrainingSet& s
 /// biomarkers. A sample whose emulator or perturbed oracle does not reach a limit cycle keeps its
 /// previous round's terms.
 void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int round, std::ostream& progress) {
-  SensitivityOptions o;
-  o.windows = spec.sensitivity_windows;
-  o.chambers = spec.sensitivity_chambers;
+  const SensitivityOptions o = sensitivity_options(spec);
   std::vector<std::size_t> chamber_index;
   for (const auto& name : o.chambers) chamber_index.push_back(set.model.chamber_index(name));
   const std::size_t nb = o.biomarkers.size(), J = static_cast<std::size_t>(o.windows), per_chamber = nb * J;
@@ -653,6 +651,7 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
     return true;
   });
   // Install, and say how large the closed-loop errors are and how much of them is not linear.
+  for (const std::size_t c : chamber_index) set.chambers[c].sensitivity_offset.resize(set.split.size() * nb, 0.0);
   std::vector<double> worst(nb, 0.0), worst_rest(nb, 0.0);
   for (std::size_t i = 0; i < todo.size(); ++i) {
     const RoundTerms& r = results[i];
@@ -661,7 +660,6 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
     for (std::size_t ci = 0; ci < chamber_index.size(); ++ci) {
       ChamberTrajectories& tr = set.chambers[chamber_index[ci]];
       std::copy(r.g.begin() + ci * per_chamber, r.g.begin() + (ci + 1) * per_chamber, tr.sensitivity.begin() + s * per_chamber);
-      tr.sensitivity_offset.resize(set.split.size() * nb, 0.0);
       for (std::size_t b = 0; b < nb; ++b) {
         const bool own = biomarker_owner(o.biomarkers[b]) == o.chambers[ci];
         tr.sensitivity_offset[s * nb + b] = own ? r.error[b] - r.linear[b] : 0.0;
