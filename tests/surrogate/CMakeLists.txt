@@ -4,7 +4,7 @@ heartemu_add_gtest(surrogate_test_sobol SOURCES test_sobol_indices.cpp LINKS hea
 heartemu_add_gtest(surrogate_test_model SOURCES test_emulator_model.cpp test_emulator_loop.cpp test_compare.cpp test_calibrate.cpp
   LINKS heartemu_surrogate heartemu_io LABELS unit)
 heartemu_add_gtest(surrogate_verify_oracle SOURCES verify_permissivity_oracle.cpp LINKS heartemu_train heartemu_surrogate LABELS verification)
-heartemu_add_gtest(surrogate_test_train SOURCES test_train.cpp LINKS heartemu_train heartemu_surrogate LABELS unit)
+heartemu_add_gtest(surrogate_test_train SOURCES test_train.cpp test_closed_loop_fit.cpp LINKS heartemu_train heartemu_surrogate LABELS unit)
 # The shipped model against the FOM (held-out accuracy, live 0D, calibration recovery): fails with the
 # shipped model (LV volumes off in closed loop, docs/emulators.md §7), hence `slow`.
 heartemu_add_gtest(surrogate_verify_lumped SOURCES verify_lumped_emulator.cpp LINKS heartemu_surrogate LABELS slow)

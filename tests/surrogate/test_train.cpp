@@ -257,4 +257,14 @@ TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceRelinearizesInRoundsAndInitial
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_weight = -1.0\n", "toy.toml"), heartemu::InputError);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "sensitivity_windows = 0\n", "toy.toml"), heartemu::InputError);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_rounds = 0\n", "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_diagonal = 1.0\n", "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "closed_loop_fit_iterations = -1\n", "toy.toml"), heartemu::InputError);
+  const auto fit = training::parse_train_spec(std::string(kSpec) + "closed_loop_fit_iterations = 3\nclosed_loop_fit_chambers = [\"LV\"]\n"
+                                              "closed_loop_fit_mse_weight = 0.01\nclosed_loop_fit_validation = true\n", "toy.toml");
+  EXPECT_EQ(fit.closed_loop_fit_iterations, 3);
+  EXPECT_EQ(fit.closed_loop_fit_chambers, std::vector<std::string>{"LV"});
+  EXPECT_DOUBLE_EQ(fit.closed_loop_fit_mse_weight, 0.01);
+  EXPECT_TRUE(fit.closed_loop_fit_validation);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_weight = 1.0\nbiomarker_diagonal = -1.0\n", "toy.toml"),
+               heartemu::InputError);
 }

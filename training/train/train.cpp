@@ -23,6 +23,7 @@
 #include "surrogate/latent_chamber.hpp"
 #include "training/dataset.hpp"
 #include "training/sample_file.hpp"
+#include "training/train/closed_loop_fit.hpp"
 #include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/ru_response.hpp"
 
@@ -85,18 +86,30 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.relative_iterations = t["relative_iterations"].value_or(s.relative_iterations);
   s.biomarker_weight = t["biomarker_weight"].value_or(s.biomarker_weight);
   s.biomarker_iterations = t["biomarker_iterations"].value_or(s.biomarker_iterations);
+  s.biomarker_diagonal = t["biomarker_diagonal"].value_or(s.biomarker_diagonal);
   s.biomarker_learning_rate = t["biomarker_learning_rate"].value_or(s.biomarker_learning_rate);
   s.initial_weights = t["initial_weights"].value_or(s.initial_weights);
   s.sensitivity_windows = t["sensitivity_windows"].value_or(s.sensitivity_windows);
   s.biomarker_rounds = t["biomarker_rounds"].value_or(s.biomarker_rounds);
   s.round_learning_rate = t["round_learning_rate"].value_or(s.round_learning_rate);
+  s.closed_loop_fit_iterations = t["closed_loop_fit_iterations"].value_or(s.closed_loop_fit_iterations);
+  s.closed_loop_fit_mse_weight = t["closed_loop_fit_mse_weight"].value_or(s.closed_loop_fit_mse_weight);
+  s.closed_loop_fit_validation = t["closed_loop_fit_validation"].value_or(s.closed_loop_fit_validation);
+  if (const auto* a = t["closed_loop_fit_chambers"].as_array()) {
+    s.closed_loop_fit_chambers.clear();
+    for (const auto& v : *a) s.closed_loop_fit_chambers.push_back(v.value_or(std::string()));
+  }
+  if (s.closed_loop_fit_iterations < 0 || s.closed_loop_fit_mse_weight < 0.0) {
+    throw InputError(label + ": [training] closed_loop_fit_iterations >= 0 and closed_loop_fit_mse_weight >= 0");
+  }
   if (const auto* a = t["sensitivity_chambers"].as_array()) {
     s.sensitivity_chambers.clear();
     for (const auto& v : *a) s.sensitivity_chambers.push_back(v.value_or(std::string()));
   }
-  if (s.biomarker_weight < 0.0 || s.sensitivity_windows < 1 || s.biomarker_iterations < 0 || s.biomarker_learning_rate <= 0.0 ||
+  if (s.biomarker_weight < 0.0 || s.biomarker_diagonal < 0.0 || (s.biomarker_diagonal > 0.0 && s.biomarker_weight <= 0.0) ||
+      s.sensitivity_windows < 1 || s.biomarker_iterations < 0 || s.biomarker_learning_rate <= 0.0 ||
       s.biomarker_rounds < 1 || s.round_learning_rate <= 0.0) {
-    throw InputError(label + ": [training] biomarker_weight >= 0, biomarker_iterations >= 0, biomarker_learning_rate > 0, "
+    throw InputError(label + ": [training] biomarker_weight >= 0, biomarker_diagonal >= 0 (with biomarker_weight > 0), biomarker_iterations >= 0, biomarker_learning_rate > 0, "
                              "sensitivity_windows >= 1, biomarker_rounds >= 1 and round_learning_rate > 0");
   }
   if (s.closed_loop_rounds < 0 || s.closed_loop_iterations < 1 || s.relative_floor < 0.0 || s.relative_iterations < 1) {
@@ -402,6 +415,23 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
   return set;
 }
 
+std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const ChamberTrajectories& tr, std::size_t s,
+                                         int warmup, double dt) {
+  const surrogate::EigenLatentRate rate(net);
+  const int m = net.latent, nf = tr.features, steps = tr.steps;
+  std::vector<double> z(m, 0.0), u(m + nf), out(2 * m), delta(steps, 0.0);
+  for (int w = 0; w <= warmup; ++w) {
+    for (int k = 0; k < steps; ++k) {
+      if (w == warmup) delta[k] = surrogate::permissivity_readout(z.data()) - tr.target[s * steps + k];
+      std::copy(z.begin(), z.end(), u.begin());
+      std::copy_n(tr.exogenous.begin() + (s * steps + k) * nf, nf, u.begin() + m);
+      rate.evaluate(u.data(), out.data());
+      surrogate::gated_update(net, out.data(), dt, z.data());
+    }
+  }
+  return delta;
+}
+
 namespace {
 
 /// TrainSpec::initial_weights: the chamber weights of another model file, checked against this set's chambers.
@@ -556,25 +586,6 @@ std::string biomarker_owner(const std::string& b) {
   return u == std::string::npos ? "" : b.substr(u + 1);
 }
 
-/// The P̄ error of chamber c's network on sample s's FOM trajectory, per step of the beat, as the fit's
-/// rollout forms it (train_torch.cpp): z from 0, warmup beats, then the beat scored.
-std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const ChamberTrajectories& tr, std::size_t s,
-                                         int warmup, double dt) {
-  const surrogate::EigenLatentRate rate(net);
-  const int m = net.latent, nf = tr.features, steps = tr.steps;
-  std::vector<double> z(m, 0.0), u(m + nf), out(2 * m), delta(steps, 0.0);
-  for (int w = 0; w <= warmup; ++w) {
-    for (int k = 0; k < steps; ++k) {
-      if (w == warmup) delta[k] = surrogate::permissivity_readout(z.data()) - tr.target[s * steps + k];
-      std::copy(z.begin(), z.end(), u.begin());
-      std::copy_n(tr.exogenous.begin() + (s * steps + k) * nf, nf, u.begin() + m);
-      rate.evaluate(u.data(), out.data());
-      surrogate::gated_update(net, out.data(), dt, z.data());
-    }
-  }
-  return delta;
-}
-
 /// One sample's terms of a biomarker round (relinearize_sensitivities): the sensitivities at the
 /// closed loop with the current network's teacher-forced errors δ₀ added to the oracle, the
 /// emulator's closed-loop errors e_b and the linear prediction Σ_c G_c·Aδ₀_c. ok = false when the
@@ -703,6 +714,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   if (spec.biomarker_weight > 0.0) {
     TrainSpec biomarker_spec = mse_spec;
     biomarker_spec.biomarker_weight = spec.biomarker_weight;
+    biomarker_spec.biomarker_diagonal = spec.biomarker_diagonal;
     biomarker_spec.adam_iterations = spec.biomarker_iterations;
     biomarker_spec.learning_rate = spec.biomarker_learning_rate;
     progress << "train: biomarker fine-tuning (weight " << format_number(spec.biomarker_weight) << ")\n";
@@ -721,6 +733,19 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     relative_spec.adam_iterations = spec.relative_iterations;
     progress << "train: relative fine-tuning (floor " << format_number(spec.relative_floor) << ")\n";
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
+  }
+  if (spec.closed_loop_fit_iterations > 0) {
+    ClosedLoopFitOptions o;
+    o.iterations = spec.closed_loop_fit_iterations;
+    o.chambers = spec.closed_loop_fit_chambers;
+    o.mse_weight = spec.closed_loop_fit_mse_weight;
+    o.include_validation = spec.closed_loop_fit_validation;
+    o.warmup_beats = spec.warmup_beats;
+    o.threads = spec.threads;
+    progress << "train: closed-loop fit (" << o.iterations << " Levenberg-Marquardt iterations)\n";
+    const ClosedLoopFitReport r = closed_loop_fit(set, o, progress);
+    report.wall_seconds += r.wall_seconds;
+    surrogate::save_model(out_path + ".checkpoint", set.model);
   }
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
@@ -748,6 +773,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
                 {"train_samples", std::to_string(counts[0] - augmented)},
                 {"augmented_trajectories", std::to_string(augmented)},
                 {"closed_loop_rounds", std::to_string(spec.closed_loop_rounds)},
+                {"closed_loop_fit_iterations", std::to_string(spec.closed_loop_fit_iterations)},
                 {"biomarker_rounds", std::to_string(spec.biomarker_weight > 0.0 ? spec.biomarker_rounds : 0)},
                 {"closed_loop_trajectories",
                  std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented)},

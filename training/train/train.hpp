@@ -86,6 +86,12 @@ struct TrainSpec {
   /// it stalls: the predicted biomarker errors of a random network are O(1)): biomarker_iterations
   /// Adam iterations at biomarker_learning_rate, then L-BFGS as configured.
   double biomarker_weight = 0.0;
+  /// Diagonal part of the biomarker term, added in the same stage: biomarker_diagonal times the mean
+  /// over samples and biomarkers of Σ_j g_{c,b,j}² mean_{t∈j} δ(t)², the squared biomarker error if the
+  /// P̄ errors of the windows (and of the steps within a window) were independent. The first-order
+  /// term alone lets window errors cancel each other; what they leave is the closed loop's quadratic
+  /// response (docs/emulators.md §7, item 13), which this term keeps small. 0 = none.
+  double biomarker_diagonal = 0.0;
   int biomarker_iterations = 200;
   double biomarker_learning_rate = 5e-3;
   int sensitivity_windows = 16;
@@ -103,6 +109,14 @@ struct TrainSpec {
   /// Not cached (they depend on the weights).
   int biomarker_rounds = 1;
   double round_learning_rate = 1e-3;
+  /// Closed-loop fit (closed_loop_fit.hpp): after the stages above, this many Levenberg–Marquardt
+  /// iterations on the output layers of closed_loop_fit_chambers, on the emulator's own closed-loop
+  /// biomarker errors of the training samples plus closed_loop_fit_mse_weight times the
+  /// teacher-forced squared error of P̄. 0 = none.
+  int closed_loop_fit_iterations = 0;
+  std::vector<std::string> closed_loop_fit_chambers{"LV", "RV"};
+  double closed_loop_fit_mse_weight = 1.0;
+  bool closed_loop_fit_validation = false;  ///< fit the validation samples too (ClosedLoopFitOptions::include_validation)
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
   /// A model file whose chamber weights start the fit (same chambers, inputs and layer shapes, e.g.
@@ -150,6 +164,11 @@ struct TrainReport {
   std::map<std::string, double> final_loss;  ///< "<chamber>.train", "<chamber>.validation"
   double wall_seconds = 0.0;
 };
+
+/// The P̄ error of `net` on sample s's FOM trajectory (tr), per step of the beat, as the fit's rollout
+/// forms it (train_torch.cpp): z from 0, `warmup` beats, then the beat scored. Eigen, no torch.
+std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const ChamberTrajectories& tr, std::size_t s,
+                                         int warmup, double dt);
 
 /// Fits the weights of set.model in place (libtorch, train_torch.cpp); with sensitivity_chambers_only
 /// the chambers without sensitivities keep their weights (and have no entry in the report).

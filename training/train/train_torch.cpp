@@ -205,6 +205,10 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
       if (spec.biomarker_weight > 0.0 && b.G.defined()) {
         const Tensor r = b.O + torch::einsum("bkj,jb->bk", {b.G, torch::matmul(b.A, d)});
         loss = loss + spec.biomarker_weight * torch::sum(torch::square(r)) / (b.with_sensitivity * b.G.size(1));
+        if (spec.biomarker_diagonal > 0.0) {  // Σ_j g² mean_{t∈j} δ²: no cancellation between windows
+          const Tensor q = torch::einsum("bkj,jb->bk", {torch::square(b.G), torch::matmul(b.A, torch::square(d))});
+          loss = loss + spec.biomarker_diagonal * torch::sum(q) / (b.with_sensitivity * b.G.size(1));
+        }
       }
       return loss;
     };

@@ -1,0 +1,95 @@
+// The closed-loop fit (training/train/closed_loop_fit.hpp) on the shipped model and the four samples
+// of the live-0D dataset: its Jacobian predicts how the limit-cycle biomarkers move when the output
+// layer changes, and one Levenberg–Marquardt iteration lowers the objective while only the fitted
+// chamber moves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "surrogate/emulator_model.hpp"
+#include "surrogate/emulator_run.hpp"
+#include "training/train/closed_loop_fit.hpp"
+#include "training/train/train.hpp"
+
+using namespace heartemu;
+
+namespace {
+
+std::string source(const std::string& path) { return std::string(HEARTEMU_SOURCE_DIR) + "/" + path; }
+
+/// The shipped spec and weights on the live-0D samples, all four in the training split.
+training::TrainingSet shipped_set() {
+  auto spec = training::load_train_spec(source("models/lumped_emulator.train.toml"));
+  spec.validation_fraction = 0.0;
+  training::TrainingSet set = training::build_training_set(spec, source("tests/surrogate/data/lumped_emulator_live0d"));
+  const auto shipped = surrogate::load_model(source("models/lumped_emulator.json"));
+  for (auto& net : set.model.chambers) net.layers = shipped.chamber(net.name).layers;
+  return set;
+}
+
+training::ClosedLoopFitOptions lv_options() {
+  training::ClosedLoopFitOptions o;
+  o.chambers = {"LV"};
+  o.biomarkers = {"EDV_LV", "ESV_LV", "pmax_LV", "Qmax_AV"};
+  o.threads = 2;
+  return o;
+}
+
+}  // namespace
+
+// The limit cycle moves with the weights as (I − M)⁻¹ ∂Φ₂/∂w says, at fixed blood volume: a step of
+// the LV output layer along a fixed direction changes the limit-cycle biomarkers by J·Δw, measured by
+// running the emulator to its limit cycle again.
+TEST(ClosedLoopFit, JacobianPredictsTheLimitCycleChange) {
+  training::TrainingSet set = shipped_set();
+  ASSERT_EQ(set.split.size(), 4u);
+  const auto o = lv_options();
+  std::ostringstream log;
+  const auto base = training::closed_loop_linearization(set, o, log);
+  ASSERT_EQ(base.e.size(), 4 * 4);
+  auto& L = set.model.chambers[set.model.chamber_index("LV")].layers.back();
+  ASSERT_EQ(base.J.cols(), static_cast<Eigen::Index>(L.W.size() + L.b.size()));
+  // A direction that mixes every weight (deterministic), scaled so that the largest predicted change
+  // is 0.2 % of a biomarker: well above the forward-difference noise, small enough to stay linear.
+  // Measured misfit 0.1 % (0.4 % for a 1 % change); read at the extremes' own samples it was 30 %
+  // (ESV_LV: the kink at the beat's boundary, closed_loop_fit.cpp).
+  Eigen::VectorXd dw(base.J.cols());
+  for (Eigen::Index p = 0; p < dw.size(); ++p) dw[p] = std::sin(1.7 * static_cast<double>(p) + 0.3);
+  dw *= 0.002 / (base.J * dw).cwiseAbs().maxCoeff();
+  for (std::size_t k = 0; k < L.W.size(); ++k) L.W[k] += dw[static_cast<Eigen::Index>(k)];
+  for (std::size_t k = 0; k < L.b.size(); ++k) L.b[k] += dw[static_cast<Eigen::Index>(L.W.size() + k)];
+  const auto moved = training::closed_loop_linearization(set, o, log);
+  const Eigen::VectorXd actual = moved.e - base.e;
+  const Eigen::VectorXd predicted = base.J * dw;
+  EXPECT_GT(actual.cwiseAbs().maxCoeff(), 0.001) << actual.transpose();
+  EXPECT_LT((actual - predicted).norm(), 0.01 * actual.norm()) << "actual " << actual.transpose() << "\npredicted "
+                                                               << predicted.transpose();
+}
+
+// One iteration lowers the objective (the emulator's own limit-cycle errors plus ν times the
+// teacher-forced error) and moves only the LV's output layer.
+TEST(ClosedLoopFit, AnIterationLowersTheObjectiveAndMovesOnlyTheFittedLayer) {
+  training::TrainingSet set = shipped_set();
+  const auto before = set.model;
+  auto o = lv_options();
+  o.iterations = 1;
+  std::ostringstream log;
+  const auto r = training::closed_loop_fit(set, o, log);
+  EXPECT_EQ(r.accepted_steps, 1) << log.str();
+  EXPECT_LT(r.objective_after, r.objective_before) << log.str();
+  ASSERT_EQ(r.train_before.size(), 4u);
+  EXPECT_NE(log.str().find("closed-loop fit iteration 1"), std::string::npos) << log.str();
+  for (std::size_t c = 0; c < set.model.chambers.size(); ++c) {
+    const auto& now = set.model.chambers[c].layers;
+    const auto& was = before.chambers[c].layers;
+    const bool lv = set.model.chambers[c].name == "LV";
+    EXPECT_EQ(now.back().W == was.back().W, !lv) << set.model.chambers[c].name;
+    EXPECT_EQ(now.front().W, was.front().W) << set.model.chambers[c].name;  // hidden layers untouched
+  }
+  auto bad = o;
+  bad.chambers = {"XX"};
+  EXPECT_THROW(training::closed_loop_fit(set, bad, log), heartemu::InputError);
+}
+

@@ -1,0 +1,469 @@
+#include "training/train/closed_loop_fit.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "core/errors.hpp"
+#include "core/text_format.hpp"
+#include "fom/circulation/circulation_parameters.hpp"
+#include "surrogate/emulator_run.hpp"
+#include "surrogate/emulator_setup.hpp"
+#include "surrogate/latent_chamber.hpp"
+
+namespace heartemu::training {
+
+namespace {
+
+/// One weight of a chamber's output layer.
+struct Weight {
+  std::size_t chamber = 0;
+  bool bias = false;
+  std::size_t index = 0;
+};
+
+double& weight(surrogate::EmulatorModel& m, const Weight& w) {
+  auto& L = m.chambers[w.chamber].layers.back();
+  return w.bias ? L.b[w.index] : L.W[w.index];
+}
+
+/// work(thread, i) for i = 0 .. n−1 over `threads` threads; init(thread) runs first on each.
+void parallel_for(std::size_t n, int threads, const std::function<void(int)>& init,
+                  const std::function<void(int, std::size_t)>& work) {
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t) {
+    pool.emplace_back([&, t]() {
+      init(t);
+      for (std::size_t i = next++; i < n; i = next++) work(t, i);
+    });
+  }
+  for (auto& th : pool) th.join();
+}
+
+/// c with c·y = blood volume held by chambers and compliances (circulation::Network::total_volume,
+/// linear in y), over the `size` entries of a QueryResult::final_state (latent states: 0).
+std::vector<double> volume_gradient(const surrogate::EmulatorModel& model, const std::vector<std::string>& overrides,
+                                    std::size_t size) {
+  const surrogate::EmulatedCase ec = surrogate::emulated_case(model, overrides);
+  std::map<std::string, std::shared_ptr<const circulation::ChamberModel>> chambers;
+  for (std::size_t c = 0; c < model.chambers.size(); ++c) {
+    chambers[model.chambers[c].name] = std::make_shared<const surrogate::EmulatedChamber>(model.chambers[c].name, ec.walls[c]);
+  }
+  const circulation::Network network = circulation::build_network(ec.setup.description, ec.setup.circulation, chambers);
+  std::vector<double> c(size, 0.0), e(network.n_states(), 0.0);
+  for (std::size_t i = 0; i < network.n_states(); ++i) {
+    e[i] = 1.0;
+    c[i] = network.total_volume(e.data());
+    e[i] = 0.0;
+  }
+  return c;
+}
+
+/// A biomarker that is an extreme of a recorded column (EDV = max V, ESV = min V, pmax = max p,
+/// Qmax = max Q; core/hemodynamic_biomarkers.hpp); empty column for any other.
+struct Extreme {
+  std::string column;
+  bool maximum = true;
+};
+Extreme extreme_of(const std::string& b) {
+  auto tail = [&](std::size_t n) { return b.substr(n); };
+  if (b.rfind("EDV_", 0) == 0) return {"V_" + tail(4), true};
+  if (b.rfind("ESV_", 0) == 0) return {"V_" + tail(4), false};
+  if (b.rfind("pmax_", 0) == 0) return {"p_" + tail(5), true};
+  if (b.rfind("Qmax_", 0) == 0) return {"Q_" + tail(5), true};
+  return {};
+}
+
+/// A sample's emulator at its limit cycle: the state at a beat start and the biomarkers (options order).
+struct CycleState {
+  bool ok = false;
+  std::vector<double> state;
+  std::vector<double> B;
+};
+
+std::vector<double> biomarker_values(const surrogate::QueryResult& q, const std::vector<std::string>& names) {
+  std::vector<double> B;
+  for (const auto& b : names) {
+    const auto it = q.biomarkers.find(b);
+    if (it == q.biomarkers.end()) throw InputError("closed-loop fit: no biomarker " + b + " in a query");
+    B.push_back(it->second);
+  }
+  return B;
+}
+
+class ClosedLoopFit {
+ public:
+  ClosedLoopFit(TrainingSet& set, const ClosedLoopFitOptions& o, std::ostream& progress)
+      : set_(set), o_(o), progress_(progress) {
+    for (const auto& name : o.chambers) {
+      const std::size_t c = set.model.chamber_index(name);  // InputError for an unknown chamber
+      fit_chambers_.push_back(c);
+      const auto& L = set.model.chambers[c].layers.back();
+      for (std::size_t k = 0; k < L.W.size(); ++k) weights_.push_back({c, false, k});
+      for (std::size_t k = 0; k < L.b.size(); ++k) weights_.push_back({c, true, k});
+    }
+    for (std::size_t s = 0; s < set.split.size(); ++s) {
+      if (set.sample_index[s] < 0 || set.split[s] == 2) continue;
+      if (std::find(set.not_periodic.begin(), set.not_periodic.end(), set.sample_index[s]) != set.not_periodic.end()) continue;
+      (set.split[s] == 0 || o.include_validation ? train_ : validation_).push_back(s);
+    }
+    for (const auto& b : o.biomarkers) {
+      if (extreme_of(b).column.empty()) {
+        throw InputError("closed-loop fit: biomarker " + b + " is not an EDV, ESV, pmax or Qmax");
+      }
+      for (std::size_t s : train_) {
+        if (!set.biomarkers[s].count(b)) throw InputError("closed-loop fit: the dataset has no biomarker " + b);
+      }
+    }
+  }
+
+  /// The limit cycles at the current weights; training samples without one are left out.
+  void start_cycles() {
+    states_.assign(set_.split.size(), CycleState{});
+    cycles(set_.model, train_, states_);
+    cycles(set_.model, validation_, states_);
+    std::vector<std::size_t> kept;
+    for (std::size_t s : train_) {
+      if (states_[s].ok) {
+        kept.push_back(s);
+      } else {
+        progress_ << "train: closed-loop fit: sample " << set_.sample_index[s] << " has no emulator limit cycle: left out\n";
+      }
+    }
+    train_ = kept;
+    if (train_.empty()) throw InputError("closed-loop fit: no training sample with an emulator limit cycle");
+  }
+
+  ClosedLoopFitReport run() {
+    const auto start = std::chrono::steady_clock::now();
+    ClosedLoopFitReport report;
+    start_cycles();
+    report.train_before = max_errors(train_, states_);
+    report.validation_before = max_errors(validation_, states_);
+    double phi = objective(set_.model, states_);
+    report.objective_before = phi;
+    say("start", phi, report.train_before, report.validation_before);
+    double mu = 1e-3;
+    for (int it = 1; it <= o_.iterations; ++it) {
+      Eigen::MatrixXd A;
+      Eigen::VectorXd g;
+      normal_equations(A, g);
+      bool accepted = false;
+      for (int attempt = 0; attempt < 6 && !accepted; ++attempt, mu *= 4.0) {
+        Eigen::MatrixXd D = A;
+        D.diagonal() += mu * A.diagonal() + Eigen::VectorXd::Constant(A.rows(), 1e-12 * A.diagonal().maxCoeff());
+        const Eigen::VectorXd step = -D.ldlt().solve(g);
+        surrogate::EmulatorModel trial = set_.model;
+        for (std::size_t p = 0; p < weights_.size(); ++p) weight(trial, weights_[p]) += step[static_cast<Eigen::Index>(p)];
+        std::vector<CycleState> trial_states = states_;
+        cycles(trial, train_, trial_states);
+        if (!std::all_of(train_.begin(), train_.end(), [&](std::size_t s) { return trial_states[s].ok; })) continue;
+        const double trial_phi = objective(trial, trial_states);
+        if (trial_phi < phi) {
+          accepted = true;
+          phi = trial_phi;
+          set_.model = std::move(trial);
+          cycles(set_.model, validation_, trial_states);
+          states_ = std::move(trial_states);
+          ++report.accepted_steps;
+          mu = std::max(mu / 12.0, 1e-8);  // the loop's mu *= 4 follows
+        }
+      }
+      say("iteration " + std::to_string(it) + (accepted ? "" : " (no step lowers the objective)"), phi,
+          max_errors(train_, states_), max_errors(validation_, states_));
+      if (!accepted) break;
+    }
+    report.objective_after = phi;
+    report.train_after = max_errors(train_, states_);
+    report.validation_after = max_errors(validation_, states_);
+    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+  }
+
+ private:
+  std::vector<std::string> cycle_overrides(std::size_t s) const {
+    std::vector<std::string> ov = set_.overrides[s];
+    ov.push_back("circulation.cycle_tolerance=" + format_number(o_.cycle_tolerance));
+    ov.push_back("circulation.max_beats=" + std::to_string(o_.max_beats));
+    return ov;
+  }
+  /// Two beats from `initial`, the second recorded.
+  std::vector<std::string> two_beat_overrides(std::size_t s) const {
+    std::vector<std::string> ov = set_.overrides[s];
+    ov.push_back("circulation.min_beats=1");
+    return ov;
+  }
+
+  /// The limit cycles of `samples` under `model`, warm-started from `states` where they hold one.
+  void cycles(const surrogate::EmulatorModel& model, const std::vector<std::size_t>& samples, std::vector<CycleState>& states) {
+    std::vector<std::unique_ptr<surrogate::Emulator>> emulators(static_cast<std::size_t>(std::max(1, o_.threads)));
+    parallel_for(
+        samples.size(), o_.threads, [&](int t) { emulators[t] = std::make_unique<surrogate::Emulator>(model); },
+        [&](int t, std::size_t i) {
+          const std::size_t s = samples[i];
+          CycleState& cs = states[s];
+          surrogate::QueryOptions q;
+          q.initial_state = cs.state;
+          try {
+            const auto r = emulators[t]->query(cycle_overrides(s), q);
+            cs.ok = r.converged;
+            cs.state = r.final_state;
+            cs.B = biomarker_values(r, o_.biomarkers);
+          } catch (const SolverError&) {
+            cs.ok = false;
+          }
+        });
+  }
+
+  double error(const CycleState& cs, std::size_t s, std::size_t b) const {
+    return cs.B[b] / set_.biomarkers[s].at(o_.biomarkers[b]) - 1.0;
+  }
+  std::vector<double> max_errors(const std::vector<std::size_t>& samples, const std::vector<CycleState>& states) const {
+    std::vector<double> m(o_.biomarkers.size(), 0.0);
+    for (std::size_t s : samples) {
+      if (!states[s].ok) continue;
+      for (std::size_t b = 0; b < m.size(); ++b) m[b] = std::max(m[b], std::abs(error(states[s], s, b)));
+    }
+    return m;
+  }
+  /// The teacher-forced weight of a chamber's squared P̄ error: ν / (steps · samples).
+  double tf_scale(std::size_t c) const {
+    return o_.mse_weight / static_cast<double>(set_.chambers[c].steps * train_.size());
+  }
+  double objective(const surrogate::EmulatorModel& model, const std::vector<CycleState>& states) const {
+    double phi = 0.0;
+    for (std::size_t s : train_) {
+      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) phi += std::pow(error(states[s], s, b), 2);
+    }
+    phi /= static_cast<double>(train_.size() * o_.biomarkers.size());
+    for (std::size_t c : fit_chambers_) {
+      double sum = 0.0;
+      for (std::size_t s : train_) {
+        for (double d : teacher_forced_error(model.chambers[c], set_.chambers[c], s, o_.warmup_beats, set_.model.dt)) sum += d * d;
+      }
+      phi += tf_scale(c) * sum;
+    }
+    return phi;
+  }
+
+  /// The closed-loop errors of the training samples at their limit cycles and their Jacobian in the
+  /// weights (closed_loop_linearization).
+ public:
+  ClosedLoopLinearization linearize() {
+    const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size();
+    // Closed loop: per sample, the two-beat map's derivatives in the state and in every weight.
+    const std::size_t nx = states_[train_.front()].state.size();
+    std::vector<Eigen::MatrixXd> dPhi_dx(ns), dB_dx(ns), dPhi_dw(ns), dB_dw(ns);
+    std::vector<Eigen::VectorXd> Phi0(ns), B0(ns);
+    for (std::size_t i = 0; i < ns; ++i) {
+      dPhi_dx[i].resize(nx, nx), dB_dx[i].resize(nb, nx), dPhi_dw[i].resize(nx, np), dB_dw[i].resize(nb, np);
+    }
+    std::vector<std::unique_ptr<surrogate::Emulator>> emulators(static_cast<std::size_t>(std::max(1, o_.threads)));
+    // Two beats from x0, the second recorded. Its biomarkers are read at the sample where the base
+    // run of the sample has its extreme (the envelope theorem: d(min V)/dw = ∂V(t*)/∂w), so that
+    // every column of the differences takes the same branch. Off the limit cycle an extreme next
+    // to the beat's boundary (ESV_LV at column E: the ejection ends at t = T) would otherwise switch
+    // between the two ends of the beat, a kink that one-sided differences see.
+    std::vector<std::vector<std::size_t>> at(ns);  // per sample and biomarker: the base's extreme sample
+    auto two_beats = [&](const surrogate::Emulator& e, std::size_t i, const std::vector<double>& x0, Eigen::VectorXd& Phi,
+                         Eigen::VectorXd& B, bool base) {
+      surrogate::QueryOptions q;
+      q.initial_state = x0;
+      q.max_beats = 1;
+      const auto r = e.query(two_beat_overrides(train_[i]), q);
+      Phi = Eigen::Map<const Eigen::VectorXd>(r.final_state.data(), static_cast<Eigen::Index>(r.final_state.size()));
+      B.resize(static_cast<Eigen::Index>(nb));
+      if (base) at[i].assign(nb, 0);
+      for (std::size_t b = 0; b < nb; ++b) {
+        const Extreme x = extreme_of(o_.biomarkers[b]);
+        if (!r.last_beat.has(x.column)) throw InputError("closed-loop fit: no column " + x.column + " in a query");
+        const auto& v = r.last_beat.column(x.column);
+        if (base) {
+          at[i][b] = static_cast<std::size_t>((x.maximum ? std::max_element(v.begin(), v.end()) : std::min_element(v.begin(), v.end())) - v.begin());
+        }
+        B[static_cast<Eigen::Index>(b)] = v.at(at[i][b]);
+      }
+    };
+    std::mutex mutex;
+    std::string failure;
+    // Base runs, then the state columns (sample, state).
+    auto make_emulator = [&](int t) { emulators[t] = std::make_unique<surrogate::Emulator>(set_.model); };
+    parallel_for(ns, o_.threads, make_emulator, [&](int t, std::size_t i) {
+      try {
+        two_beats(*emulators[t], i, states_[train_[i]].state, Phi0[i], B0[i], true);
+      } catch (const SolverError& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        failure = e.what();
+      }
+    });
+    if (!failure.empty()) throw SolverError("closed-loop fit: a two-beat run failed: " + failure);
+    parallel_for(ns * nx, o_.threads, make_emulator, [&](int t, std::size_t job) {
+      const std::size_t i = job / nx, k = job % nx;
+      std::vector<double> x0 = states_[train_[i]].state;
+      const double h = o_.state_step * std::max(std::abs(x0[k]), 1e-3);
+      x0[k] += h;
+      Eigen::VectorXd Phi, B;
+      try {
+        two_beats(*emulators[t], i, x0, Phi, B, false);
+      } catch (const SolverError& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        failure = e.what();
+        return;
+      }
+      dPhi_dx[i].col(static_cast<Eigen::Index>(k)) = Phi / h;  // the base is subtracted below
+      dB_dx[i].col(static_cast<Eigen::Index>(k)) = B / h;
+    });
+    // Weight columns: one emulator per weight, all samples.
+    parallel_for(
+        np, o_.threads, [](int) {},
+        [&](int, std::size_t p) {
+          surrogate::EmulatorModel m = set_.model;
+          weight(m, weights_[p]) += o_.weight_step;
+          const surrogate::Emulator e(m);
+          for (std::size_t i = 0; i < ns; ++i) {
+            Eigen::VectorXd Phi, B;
+            try {
+              two_beats(e, i, states_[train_[i]].state, Phi, B, false);
+            } catch (const SolverError& err) {
+              std::lock_guard<std::mutex> lock(mutex);
+              failure = err.what();
+              return;
+            }
+            dPhi_dw[i].col(static_cast<Eigen::Index>(p)) = Phi / o_.weight_step;
+            dB_dw[i].col(static_cast<Eigen::Index>(p)) = B / o_.weight_step;
+          }
+        });
+    if (!failure.empty()) throw SolverError("closed-loop fit: a two-beat run failed: " + failure);
+    ClosedLoopLinearization lin;
+    lin.J.resize(static_cast<Eigen::Index>(ns * nb), static_cast<Eigen::Index>(np));
+    lin.e.resize(static_cast<Eigen::Index>(ns * nb));
+    for (std::size_t i = 0; i < ns; ++i) {
+      const std::size_t s = train_[i];
+      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(nx); ++k) {
+        const double h = o_.state_step * std::max(std::abs(states_[s].state[k]), 1e-3);
+        dPhi_dx[i].col(k) -= Phi0[i] / h;
+        dB_dx[i].col(k) -= B0[i] / h;
+      }
+      for (std::size_t p = 0; p < np; ++p) {
+        dPhi_dw[i].col(p) -= Phi0[i] / o_.weight_step;
+        dB_dw[i].col(p) -= B0[i] / o_.weight_step;
+      }
+      // (I − M) dx = ∂Φ₂/∂w with c·dx = 0, in least squares.
+      const std::vector<double> c = volume_gradient(set_.model, set_.overrides[s], nx);
+      Eigen::MatrixXd K(nx + 1, nx);
+      K.topRows(nx) = Eigen::MatrixXd::Identity(nx, nx) - dPhi_dx[i];
+      K.row(nx) = Eigen::Map<const Eigen::RowVectorXd>(c.data(), static_cast<Eigen::Index>(nx));
+      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nx + 1, np);
+      rhs.topRows(nx) = dPhi_dw[i];
+      const Eigen::MatrixXd dx_dw = K.colPivHouseholderQr().solve(rhs);
+      const Eigen::MatrixXd dB = dB_dw[i] + dB_dx[i] * dx_dw;
+      for (std::size_t b = 0; b < nb; ++b) {
+        const double fom = set_.biomarkers[s].at(o_.biomarkers[b]);
+        lin.J.row(i * nb + b) = dB.row(b) / fom;
+        lin.e[i * nb + b] = error(states_[s], s, b);
+      }
+    }
+    return lin;
+  }
+
+
+ private:
+  /// Gauss–Newton normal equations of Φ at the current weights: A = JᵀJ, g = JᵀR (R, J of the
+  /// residual vector whose squared norm is Φ).
+  void normal_equations(Eigen::MatrixXd& A, Eigen::VectorXd& g) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size();
+    const double re = 1.0 / std::sqrt(static_cast<double>(ns * nb));
+    const ClosedLoopLinearization lin = linearize();
+    const Eigen::MatrixXd J = re * lin.J;
+    const Eigen::VectorXd R = re * lin.e;
+    A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
+    g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(np));
+    A.noalias() += J.transpose() * J;
+    g.noalias() += J.transpose() * R;
+    // Teacher-forced P̄ errors of each fitted chamber: columns of its own weights.
+    for (std::size_t c : fit_chambers_) {
+      std::vector<std::size_t> cols;
+      for (std::size_t p = 0; p < np; ++p) {
+        if (weights_[p].chamber == c) cols.push_back(p);
+      }
+      const double rt = std::sqrt(tf_scale(c));
+      const int steps = set_.chambers[c].steps;
+      std::vector<Eigen::MatrixXd> Jc(ns, Eigen::MatrixXd(steps, static_cast<Eigen::Index>(cols.size())));
+      std::vector<Eigen::VectorXd> Rc(ns);
+      parallel_for(
+          cols.size() + 1, o_.threads, [](int) {},
+          [&](int, std::size_t k) {
+            surrogate::EmulatorModel m = set_.model;
+            if (k < cols.size()) weight(m, weights_[cols[k]]) += o_.weight_step;
+            for (std::size_t i = 0; i < ns; ++i) {
+              const auto d = teacher_forced_error(m.chambers[c], set_.chambers[c], train_[i], o_.warmup_beats, set_.model.dt);
+              const Eigen::Map<const Eigen::VectorXd> dv(d.data(), steps);
+              if (k < cols.size()) {
+                Jc[i].col(static_cast<Eigen::Index>(k)) = rt * dv / o_.weight_step;
+              } else {
+                Rc[i] = rt * dv;
+              }
+            }
+          });
+      for (std::size_t i = 0; i < ns; ++i) {
+        for (Eigen::Index k = 0; k < Jc[i].cols(); ++k) Jc[i].col(k) -= Rc[i] / o_.weight_step;
+        const Eigen::MatrixXd JtJ = Jc[i].transpose() * Jc[i];
+        const Eigen::VectorXd JtR = Jc[i].transpose() * Rc[i];
+        for (std::size_t a = 0; a < cols.size(); ++a) {
+          g[cols[a]] += JtR[a];
+          for (std::size_t b = 0; b < cols.size(); ++b) A(cols[a], cols[b]) += JtJ(a, b);
+        }
+      }
+    }
+    progress_ << "train: closed-loop fit: Jacobian of " << ns << " samples x " << np << " weights in "
+              << format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) << " s\n"
+              << std::flush;
+  }
+
+  void say(const std::string& when, double phi, const std::vector<double>& train, const std::vector<double>& validation) {
+    progress_ << "train: closed-loop fit " << when << ": objective " << format_number(phi) << "; max rel. training";
+    for (std::size_t b = 0; b < train.size(); ++b) progress_ << " " << o_.biomarkers[b] << " " << format_number(100.0 * train[b]) << "%";
+    if (validation_.empty()) {
+      progress_ << "\n" << std::flush;
+      return;
+    }
+    progress_ << "; validation";
+    for (std::size_t b = 0; b < validation.size(); ++b) {
+      progress_ << " " << o_.biomarkers[b] << " " << format_number(100.0 * validation[b]) << "%";
+    }
+    progress_ << "\n" << std::flush;
+  }
+
+  TrainingSet& set_;
+  const ClosedLoopFitOptions& o_;
+  std::ostream& progress_;
+  std::vector<std::size_t> fit_chambers_;
+  std::vector<Weight> weights_;
+  std::vector<std::size_t> train_, validation_;
+  std::vector<CycleState> states_;  ///< per set sample
+};
+
+}  // namespace
+
+ClosedLoopLinearization closed_loop_linearization(TrainingSet& set, const ClosedLoopFitOptions& options, std::ostream& progress) {
+  ClosedLoopFit fit(set, options, progress);
+  fit.start_cycles();
+  return fit.linearize();
+}
+
+ClosedLoopFitReport closed_loop_fit(TrainingSet& set, const ClosedLoopFitOptions& options, std::ostream& progress) {
+  ClosedLoopFit fit(set, options, progress);
+  return fit.run();
+}
+
+}  // namespace heartemu::training

@@ -1,0 +1,70 @@
+#pragma once
+/// @file closed_loop_fit.hpp
+/// The closed-loop fit of TrainSpec::closed_loop_fit_iterations (docs/emulators.md §2): Levenberg–
+/// Marquardt on the output layers of some chambers' networks, with the residuals of the emulator's
+/// own closed loop — the relative biomarker errors e_{s,b} = B_b/B_b^FOM − 1 of the training samples
+/// at the emulator's limit cycle — plus ν times the teacher-forced squared error of P̄ (which keeps
+/// the network's trajectory close to the RU's):
+///   Φ(w) = mean_{s,b} e_{s,b}(w)² + ν Σ_c mean_{s,t} δ_{c,s}(t; w)².
+/// The biomarker term of the loss (permissivity_sensitivity.hpp) is a linear model of e in the
+/// teacher-forced P̄ error; what it leaves is nonlinear (docs/emulators.md §7, item 13). Here e is the
+/// closed loop itself, and a step is taken only when it lowers Φ.
+///
+/// The Jacobian of e at the limit cycle x*(w) (a fixed point of the map Φ₂ over two beats, the second
+/// recorded), by forward differences of two-beat runs from x*:
+///   dB/dw = ∂B/∂w + ∂B/∂x₀ · dx*/dw,   (I − M) dx*/dw = ∂Φ₂/∂w,  M = ∂Φ₂/∂x₀,
+/// with the blood volume held: M has the eigenvalue 1 along the family of limit cycles of other
+/// blood volumes, so dx*/dw is the least-squares solution of that system with the extra row
+/// c·dx*/dw = 0, c the gradient of the total volume (circulation::Network::total_volume). One
+/// Jacobian costs (1 + states + parameters) two-beat runs per sample; with the LV and RV output
+/// layers (136 + 204 weights) and 32 samples about 12 000 runs.
+
+#include <Eigen/Dense>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "training/train/train.hpp"
+
+namespace heartemu::training {
+
+struct ClosedLoopFitOptions {
+  int iterations = 0;                        ///< Levenberg–Marquardt iterations (Jacobians)
+  std::vector<std::string> chambers{"LV", "RV"};  ///< whose output layers move
+  std::vector<std::string> biomarkers{"EDV_LV", "ESV_LV", "pmax_LV", "EDV_RV", "ESV_RV", "pmax_RV", "Qmax_AV", "Qmax_PV"};
+  double mse_weight = 1.0;                   ///< ν
+  double cycle_tolerance = 1e-7;             ///< of the limit-cycle runs
+  int max_beats = 400;
+  double weight_step = 1e-4;                 ///< forward-difference step of a weight
+  double state_step = 1e-5;                  ///< relative forward-difference step of a state (floor 1e-3)
+  int warmup_beats = 1;                      ///< of the teacher-forced rollout (TrainSpec::warmup_beats)
+  int threads = 1;
+  /// Fit the validation split's samples too (they served the earlier stages' early stopping); the
+  /// held-out test dataset stays the check. false: the validation samples are only reported.
+  bool include_validation = false;
+};
+
+struct ClosedLoopFitReport {
+  int accepted_steps = 0;
+  double objective_before = 0.0, objective_after = 0.0;
+  /// max |e| per biomarker (options order) over the training / validation samples, before and after.
+  std::vector<double> train_before, train_after, validation_before, validation_after;
+  double wall_seconds = 0.0;
+};
+
+/// What an iteration linearizes: the closed-loop errors e (rows: training sample-major, then
+/// options.biomarkers) at the limit cycles of set.model, and J = de/dw, w the output-layer weights of
+/// options.chambers (in that order; per chamber the W entries row-major, then b).
+struct ClosedLoopLinearization {
+  Eigen::MatrixXd J;
+  Eigen::VectorXd e;
+};
+ClosedLoopLinearization closed_loop_linearization(TrainingSet& set, const ClosedLoopFitOptions& options, std::ostream& progress);
+
+/// Moves the output layers of options.chambers in set.model (in place). Samples: the training split's
+/// dataset samples with a FOM limit cycle whose emulator reaches one (the others are said and left
+/// out); the validation split is only reported. InputError for an unknown chamber or biomarker.
+ClosedLoopFitReport closed_loop_fit(TrainingSet& set, const ClosedLoopFitOptions& options, std::ostream& progress);
+
+}  // namespace heartemu::training
