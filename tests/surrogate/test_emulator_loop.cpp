@@ -59,11 +59,12 @@ TEST(EmulatorLoop, PressureDerivativeMatchesFiniteDifferences) {
 // BDF2 steps: where its Newton fails it substeps with implicit Euler (at column E with the shipped
 // model about once per beat, 54 substeps in 58 beats, which moves its limit cycle by 6e-4 while the
 // dedicated step stays BDF2 throughout), so the sets below are ones where it substeps only in the
-// cold-start beat. Measured differences 2e-7 to 9e-7.
+// cold-start beat. Measured differences 3e-7 and 8e-7 (session 7's model; which sets keep
+// FixedStepper in BDF2 changes with the weights: R_AR_SYS 0.576 and Koff 4.5 did for session 6's model).
 TEST(EmulatorLoop, ShippedModelQueryEqualsTheGenericStepper) {
   const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
-  for (const std::vector<std::string>& set : {std::vector<std::string>{"circulation.R_AR_SYS=0.576"},
-                                              std::vector<std::string>{"lumped.rdq20.Koff=4.5"}}) {
+  for (const std::vector<std::string>& set : {std::vector<std::string>{"circulation.R_AR_SYS=0.56"},
+                                              std::vector<std::string>{"lumped.rdq20.Koff=3.9"}}) {
     QueryOptions generic;
     generic.generic_stepper = true;
     const QueryResult a = e.query(set);

@@ -23,15 +23,16 @@ namespace heartemu::training {
 
 namespace {
 
-/// One weight of a chamber's output layer.
+/// One weight of a chamber's network (layer index into ChamberNet::layers).
 struct Weight {
   std::size_t chamber = 0;
+  std::size_t layer = 0;
   bool bias = false;
   std::size_t index = 0;
 };
 
 double& weight(surrogate::EmulatorModel& m, const Weight& w) {
-  auto& L = m.chambers[w.chamber].layers.back();
+  auto& L = m.chambers[w.chamber].layers[w.layer];
   return w.bias ? L.b[w.index] : L.W[w.index];
 }
 
@@ -107,9 +108,14 @@ class ClosedLoopFit {
     for (const auto& name : o.chambers) {
       const std::size_t c = set.model.chamber_index(name);  // InputError for an unknown chamber
       fit_chambers_.push_back(c);
-      const auto& L = set.model.chambers[c].layers.back();
-      for (std::size_t k = 0; k < L.W.size(); ++k) weights_.push_back({c, false, k});
-      for (std::size_t k = 0; k < L.b.size(); ++k) weights_.push_back({c, true, k});
+      const auto& layers = set.model.chambers[c].layers;
+      if (o.layers < 1 || static_cast<std::size_t>(o.layers) > layers.size()) {
+        throw InputError("closed-loop fit: layers must be 1 .. " + std::to_string(layers.size()) + " for chamber " + name);
+      }
+      for (std::size_t l = layers.size() - static_cast<std::size_t>(o.layers); l < layers.size(); ++l) {
+        for (std::size_t k = 0; k < layers[l].W.size(); ++k) weights_.push_back({c, l, false, k});
+        for (std::size_t k = 0; k < layers[l].b.size(); ++k) weights_.push_back({c, l, true, k});
+      }
     }
     for (std::size_t s = 0; s < set.split.size(); ++s) {
       if (set.sample_index[s] < 0 || set.split[s] == 2) continue;

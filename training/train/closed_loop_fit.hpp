@@ -1,7 +1,7 @@
 #pragma once
 /// @file closed_loop_fit.hpp
 /// The closed-loop fit of TrainSpec::closed_loop_fit_iterations (docs/emulators.md §2): Levenberg–
-/// Marquardt on the output layers of some chambers' networks, with the residuals of the emulator's
+/// Marquardt on the output layers (or the last few layers) of some chambers' networks, with the residuals of the emulator's
 /// own closed loop — the relative biomarker errors e_{s,b} = B_b/B_b^FOM − 1 of the training samples
 /// at the emulator's limit cycle — plus ν times the teacher-forced squared error of P̄ (which keeps
 /// the network's trajectory close to the RU's):
@@ -31,7 +31,8 @@ namespace heartemu::training {
 
 struct ClosedLoopFitOptions {
   int iterations = 0;                        ///< Levenberg–Marquardt iterations (Jacobians)
-  std::vector<std::string> chambers{"LV", "RV"};  ///< whose output layers move
+  std::vector<std::string> chambers{"LV", "RV"};  ///< whose networks move
+  int layers = 1;                            ///< the last this many layers move (1: the output layer)
   std::vector<std::string> biomarkers{"EDV_LV", "ESV_LV", "pmax_LV", "EDV_RV", "ESV_RV", "pmax_RV", "Qmax_AV", "Qmax_PV"};
   double mse_weight = 1.0;                   ///< ν
   double cycle_tolerance = 1e-7;             ///< of the limit-cycle runs
@@ -54,15 +55,16 @@ struct ClosedLoopFitReport {
 };
 
 /// What an iteration linearizes: the closed-loop errors e (rows: training sample-major, then
-/// options.biomarkers) at the limit cycles of set.model, and J = de/dw, w the output-layer weights of
-/// options.chambers (in that order; per chamber the W entries row-major, then b).
+/// options.biomarkers) at the limit cycles of set.model, and J = de/dw, w the weights of the last
+/// options.layers layers of options.chambers (in that order; per chamber and layer the W entries
+/// row-major, then b).
 struct ClosedLoopLinearization {
   Eigen::MatrixXd J;
   Eigen::VectorXd e;
 };
 ClosedLoopLinearization closed_loop_linearization(TrainingSet& set, const ClosedLoopFitOptions& options, std::ostream& progress);
 
-/// Moves the output layers of options.chambers in set.model (in place). Samples: the training split's
+/// Moves the last options.layers layers of options.chambers in set.model (in place). Samples: the training split's
 /// dataset samples with a FOM limit cycle whose emulator reaches one (the others are said and left
 /// out); the validation split is only reported. InputError for an unknown chamber or biomarker.
 ClosedLoopFitReport closed_loop_fit(TrainingSet& set, const ClosedLoopFitOptions& options, std::ostream& progress);

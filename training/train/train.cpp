@@ -95,12 +95,13 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.closed_loop_fit_iterations = t["closed_loop_fit_iterations"].value_or(s.closed_loop_fit_iterations);
   s.closed_loop_fit_mse_weight = t["closed_loop_fit_mse_weight"].value_or(s.closed_loop_fit_mse_weight);
   s.closed_loop_fit_validation = t["closed_loop_fit_validation"].value_or(s.closed_loop_fit_validation);
+  s.closed_loop_fit_layers = t["closed_loop_fit_layers"].value_or(s.closed_loop_fit_layers);
   if (const auto* a = t["closed_loop_fit_chambers"].as_array()) {
     s.closed_loop_fit_chambers.clear();
     for (const auto& v : *a) s.closed_loop_fit_chambers.push_back(v.value_or(std::string()));
   }
-  if (s.closed_loop_fit_iterations < 0 || s.closed_loop_fit_mse_weight < 0.0) {
-    throw InputError(label + ": [training] closed_loop_fit_iterations >= 0 and closed_loop_fit_mse_weight >= 0");
+  if (s.closed_loop_fit_iterations < 0 || s.closed_loop_fit_mse_weight < 0.0 || s.closed_loop_fit_layers < 1) {
+    throw InputError(label + ": [training] closed_loop_fit_iterations >= 0, closed_loop_fit_mse_weight >= 0 and closed_loop_fit_layers >= 1");
   }
   if (const auto* a = t["sensitivity_chambers"].as_array()) {
     s.sensitivity_chambers.clear();
@@ -740,6 +741,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     o.chambers = spec.closed_loop_fit_chambers;
     o.mse_weight = spec.closed_loop_fit_mse_weight;
     o.include_validation = spec.closed_loop_fit_validation;
+    o.layers = spec.closed_loop_fit_layers;
     o.warmup_beats = spec.warmup_beats;
     o.threads = spec.threads;
     progress << "train: closed-loop fit (" << o.iterations << " Levenberg-Marquardt iterations)\n";

@@ -110,12 +110,14 @@ struct TrainSpec {
   int biomarker_rounds = 1;
   double round_learning_rate = 1e-3;
   /// Closed-loop fit (closed_loop_fit.hpp): after the stages above, this many Levenberg–Marquardt
-  /// iterations on the output layers of closed_loop_fit_chambers, on the emulator's own closed-loop
-  /// biomarker errors of the training samples plus closed_loop_fit_mse_weight times the
-  /// teacher-forced squared error of P̄. 0 = none.
+  /// iterations on the output layers (closed_loop_fit_layers: the last few) of closed_loop_fit_chambers,
+  /// on the emulator's own closed-loop biomarker errors of the training samples (closed_loop_fit_validation:
+  /// and of the validation samples) plus closed_loop_fit_mse_weight times the teacher-forced squared
+  /// error of P̄. 0 = none.
   int closed_loop_fit_iterations = 0;
   std::vector<std::string> closed_loop_fit_chambers{"LV", "RV"};
   double closed_loop_fit_mse_weight = 1.0;
+  int closed_loop_fit_layers = 1;  ///< the last this many layers of each network move (1: the output layer)
   bool closed_loop_fit_validation = false;  ///< fit the validation samples too (ClosedLoopFitOptions::include_validation)
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
