@@ -43,6 +43,16 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& v, d
 
 }  // namespace
 
+namespace {
+/// out = the array's values (fallback for an entry of another type); unchanged when the key is absent.
+template <typename T>
+void assign_array(const toml::array* a, std::vector<T>& out, const T& fallback) {
+  if (!a) return;
+  out.clear();
+  for (const auto& v : *a) out.push_back(v.value_or(fallback));
+}
+}  // namespace
+
 TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   toml::table tbl;
   try {
@@ -62,10 +72,7 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.harmonics = e["harmonics"].value_or(s.harmonics);
   s.time_scale = e["time_scale"].value_or(s.time_scale);
   s.drive_scale = e["drive_scale"].value_or(s.drive_scale);
-  if (const auto* a = e["decays"].as_array()) {
-    s.decays.clear();
-    for (const auto& v : *a) s.decays.push_back(v.value_or(0.0));
-  }
+  assign_array(e["decays"].as_array(), s.decays, 0.0);
   const auto t = tbl["training"];
   s.seed = t["seed"].value_or<long long>(static_cast<long long>(s.seed));
   s.warmup_beats = t["warmup_beats"].value_or(s.warmup_beats);
@@ -96,17 +103,11 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.closed_loop_fit_mse_weight = t["closed_loop_fit_mse_weight"].value_or(s.closed_loop_fit_mse_weight);
   s.closed_loop_fit_validation = t["closed_loop_fit_validation"].value_or(s.closed_loop_fit_validation);
   s.closed_loop_fit_layers = t["closed_loop_fit_layers"].value_or(s.closed_loop_fit_layers);
-  if (const auto* a = t["closed_loop_fit_chambers"].as_array()) {
-    s.closed_loop_fit_chambers.clear();
-    for (const auto& v : *a) s.closed_loop_fit_chambers.push_back(v.value_or(std::string()));
-  }
+  assign_array(t["closed_loop_fit_chambers"].as_array(), s.closed_loop_fit_chambers, std::string());
   if (s.closed_loop_fit_iterations < 0 || s.closed_loop_fit_mse_weight < 0.0 || s.closed_loop_fit_layers < 1) {
     throw InputError(label + ": [training] closed_loop_fit_iterations >= 0, closed_loop_fit_mse_weight >= 0 and closed_loop_fit_layers >= 1");
   }
-  if (const auto* a = t["sensitivity_chambers"].as_array()) {
-    s.sensitivity_chambers.clear();
-    for (const auto& v : *a) s.sensitivity_chambers.push_back(v.value_or(std::string()));
-  }
+  assign_array(t["sensitivity_chambers"].as_array(), s.sensitivity_chambers, std::string());
   if (s.biomarker_weight < 0.0 || s.biomarker_diagonal < 0.0 || (s.biomarker_diagonal > 0.0 && s.biomarker_weight <= 0.0) ||
       s.sensitivity_windows < 1 || s.biomarker_iterations < 0 || s.biomarker_learning_rate <= 0.0 ||
       s.biomarker_rounds < 1 || s.round_learning_rate <= 0.0) {
@@ -123,9 +124,7 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
     const toml::table* c = node.as_table();
     if (!c) throw InputError(label + ": chambers." + std::string(name.str()) + " must be a table");
     ChamberTrainSpec cs;
-    if (const auto* a = (*c)["theta"].as_array()) {
-      for (const auto& k : *a) cs.theta.push_back(k.value_or(std::string()));
-    }
+    assign_array((*c)["theta"].as_array(), cs.theta, std::string());
     if (const auto* a = (*c)["activation"].as_table()) {
       for (const auto& [k, w] : *a) cs.activation.push_back({std::string(k.str()), w.value_or(1.0)});
     }
