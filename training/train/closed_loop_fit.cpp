@@ -181,6 +181,7 @@ class ClosedLoopFit {
           cycles(set_.model, validation_, trial_states);
           states_ = std::move(trial_states);
           ++report.accepted_steps;
+          if (!o_.checkpoint_path.empty()) surrogate::save_model(o_.checkpoint_path, set_.model);
           mu = std::max(mu / 12.0, 1e-8);  // the loop's mu *= 4 follows
         }
       }

@@ -44,6 +44,7 @@ struct ClosedLoopFitOptions {
   /// Fit the validation split's samples too (they served the earlier stages' early stopping); the
   /// held-out test dataset stays the check. false: the validation samples are only reported.
   bool include_validation = false;
+  std::string checkpoint_path;               ///< the model is written here after each accepted step ("" = not)
 };
 
 struct ClosedLoopFitReport {

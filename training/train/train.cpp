@@ -743,10 +743,10 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     o.layers = spec.closed_loop_fit_layers;
     o.warmup_beats = spec.warmup_beats;
     o.threads = spec.threads;
+    o.checkpoint_path = out_path + ".checkpoint";
     progress << "train: closed-loop fit (" << o.iterations << " Levenberg-Marquardt iterations)\n";
     const ClosedLoopFitReport r = closed_loop_fit(set, o, progress);
     report.wall_seconds += r.wall_seconds;
-    surrogate::save_model(out_path + ".checkpoint", set.model);
   }
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
@@ -775,6 +775,9 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
                 {"augmented_trajectories", std::to_string(augmented)},
                 {"closed_loop_rounds", std::to_string(spec.closed_loop_rounds)},
                 {"closed_loop_fit_iterations", std::to_string(spec.closed_loop_fit_iterations)},
+                // With it the validation errors below are of samples the closed-loop fit saw.
+                {"closed_loop_fit_samples", spec.closed_loop_fit_iterations == 0 ? "none"
+                                            : spec.closed_loop_fit_validation ? "train+validation" : "train"},
                 {"biomarker_rounds", std::to_string(spec.biomarker_weight > 0.0 ? spec.biomarker_rounds : 0)},
                 {"closed_loop_trajectories",
                  std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented)},
