@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -36,18 +37,28 @@ double& weight(surrogate::EmulatorModel& m, const Weight& w) {
   return w.bias ? L.b[w.index] : L.W[w.index];
 }
 
-/// work(thread, i) for i = 0 .. n−1 over `threads` threads; init(thread) runs first on each.
+/// work(thread, i) for i = 0 .. n−1 over `threads` threads; init(thread) runs first on each. The first
+/// exception of a worker stops the others and is rethrown here.
 void parallel_for(std::size_t n, int threads, const std::function<void(int)>& init,
                   const std::function<void(int, std::size_t)>& work) {
   std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex mutex;
   std::vector<std::thread> pool;
   for (int t = 0; t < std::max(1, threads); ++t) {
     pool.emplace_back([&, t]() {
-      init(t);
-      for (std::size_t i = next++; i < n; i = next++) work(t, i);
+      try {
+        init(t);
+        for (std::size_t i = next++; i < n; i = next++) work(t, i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
     });
   }
   for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 /// c with c·y = blood volume held by chambers and compliances (circulation::Network::total_volume,
@@ -162,7 +173,12 @@ class ClosedLoopFit {
     for (int it = 1; it <= o_.iterations; ++it) {
       Eigen::MatrixXd A;
       Eigen::VectorXd g;
-      normal_equations(A, g);
+      try {
+        normal_equations(A, g);
+      } catch (const SolverError& e) {  // keep the weights accepted so far
+        progress_ << "train: closed-loop fit stops at iteration " << it << ": " << e.what() << "\n" << std::flush;
+        break;
+      }
       bool accepted = false;
       for (int attempt = 0; attempt < 6 && !accepted; ++attempt, mu *= 4.0) {
         Eigen::MatrixXd D = A;
@@ -262,9 +278,9 @@ class ClosedLoopFit {
     return phi;
   }
 
+ public:
   /// The closed-loop errors of the training samples at their limit cycles and their Jacobian in the
   /// weights (closed_loop_linearization).
- public:
   ClosedLoopLinearization linearize() {
     const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size();
     // Closed loop: per sample, the two-beat map's derivatives in the state and in every weight.
