@@ -3,15 +3,11 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
-#include <thread>
 
 #include "core/errors.hpp"
 #include "core/text_format.hpp"
@@ -19,6 +15,7 @@
 #include "surrogate/emulator_run.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "surrogate/latent_chamber.hpp"
+#include "training/train/sample_parallel.hpp"
 
 namespace heartemu::training {
 
@@ -32,34 +29,11 @@ struct Weight {
   std::size_t index = 0;
 };
 
-double& weight(surrogate::EmulatorModel& m, const Weight& w) {
-  auto& L = m.chambers[w.chamber].layers[w.layer];
+double& weight(surrogate::ChamberNet& net, const Weight& w) {
+  auto& L = net.layers[w.layer];
   return w.bias ? L.b[w.index] : L.W[w.index];
 }
-
-/// work(thread, i) for i = 0 .. n−1 over `threads` threads; init(thread) runs first on each. The first
-/// exception of a worker stops the others and is rethrown here.
-void parallel_for(std::size_t n, int threads, const std::function<void(int)>& init,
-                  const std::function<void(int, std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex mutex;
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) {
-    pool.emplace_back([&, t]() {
-      try {
-        init(t);
-        for (std::size_t i = next++; i < n; i = next++) work(t, i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = n;
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
-}
+double& weight(surrogate::EmulatorModel& m, const Weight& w) { return weight(m.chambers[w.chamber], w); }
 
 /// c with c·y = blood volume held by chambers and compliances (circulation::Network::total_volume,
 /// linear in y), over the `size` entries of a QueryResult::final_state (latent states: 0).
@@ -219,32 +193,24 @@ class ClosedLoopFit {
     ov.push_back("circulation.max_beats=" + std::to_string(o_.max_beats));
     return ov;
   }
-  /// Two beats from `initial`, the second recorded.
-  std::vector<std::string> two_beat_overrides(std::size_t s) const {
-    std::vector<std::string> ov = set_.overrides[s];
-    ov.push_back("circulation.min_beats=1");
-    return ov;
-  }
 
   /// The limit cycles of `samples` under `model`, warm-started from `states` where they hold one.
   void cycles(const surrogate::EmulatorModel& model, const std::vector<std::size_t>& samples, std::vector<CycleState>& states) {
-    std::vector<std::unique_ptr<surrogate::Emulator>> emulators(static_cast<std::size_t>(std::max(1, o_.threads)));
-    parallel_for(
-        samples.size(), o_.threads, [&](int t) { emulators[t] = std::make_unique<surrogate::Emulator>(model); },
-        [&](int t, std::size_t i) {
-          const std::size_t s = samples[i];
-          CycleState& cs = states[s];
-          surrogate::QueryOptions q;
-          q.initial_state = cs.state;
-          try {
-            const auto r = emulators[t]->query(cycle_overrides(s), q);
-            cs.ok = r.converged;
-            cs.state = r.final_state;
-            cs.B = biomarker_values(r, o_.biomarkers);
-          } catch (const SolverError&) {
-            cs.ok = false;
-          }
-        });
+    for_each_sample_parallel(model, samples.size(), o_.threads, [&](const surrogate::Emulator& e, std::size_t i) {
+      const std::size_t s = samples[i];
+      CycleState& cs = states[s];
+      surrogate::QueryOptions q;
+      q.initial_state = cs.state;
+      try {
+        const auto r = e.query(cycle_overrides(s), q);
+        cs.ok = r.converged;
+        cs.state = r.final_state;
+        cs.B = biomarker_values(r, o_.biomarkers);
+      } catch (const SolverError&) {
+        cs.ok = false;
+      }
+      return true;
+    });
   }
 
   double error(const CycleState& cs, std::size_t s, std::size_t b) const {
@@ -290,7 +256,6 @@ class ClosedLoopFit {
     for (std::size_t i = 0; i < ns; ++i) {
       dPhi_dx[i].resize(nx, nx), dB_dx[i].resize(nb, nx), dPhi_dw[i].resize(nx, np), dB_dw[i].resize(nb, np);
     }
-    std::vector<std::unique_ptr<surrogate::Emulator>> emulators(static_cast<std::size_t>(std::max(1, o_.threads)));
     // Two beats from x0, the second recorded. Its biomarkers are read at the sample where the base
     // run of the sample has its extreme (the envelope theorem: d(min V)/dw = ∂V(t*)/∂w), so that
     // every column of the differences takes the same branch. Off the limit cycle an extreme next
@@ -302,7 +267,7 @@ class ClosedLoopFit {
       surrogate::QueryOptions q;
       q.initial_state = x0;
       q.max_beats = 1;
-      const auto r = e.query(two_beat_overrides(train_[i]), q);
+      const auto r = e.query(set_.overrides[train_[i]], q);  // one beat, then the recorded one
       Phi = Eigen::Map<const Eigen::VectorXd>(r.final_state.data(), static_cast<Eigen::Index>(r.final_state.size()));
       B.resize(static_cast<Eigen::Index>(nb));
       if (base) at[i].assign(nb, 0);
@@ -316,72 +281,47 @@ class ClosedLoopFit {
         B[static_cast<Eigen::Index>(b)] = v.at(at[i][b]);
       }
     };
-    std::mutex mutex;
-    std::string failure;
-    // Base runs, then the state columns (sample, state).
-    auto make_emulator = [&](int t) { emulators[t] = std::make_unique<surrogate::Emulator>(set_.model); };
-    parallel_for(ns, o_.threads, make_emulator, [&](int t, std::size_t i) {
-      try {
-        two_beats(*emulators[t], i, states_[train_[i]].state, Phi0[i], B0[i], true);
-      } catch (const SolverError& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        failure = e.what();
-      }
-    });
-    if (!failure.empty()) throw SolverError("closed-loop fit: a two-beat run failed: " + failure);
-    parallel_for(ns * nx, o_.threads, make_emulator, [&](int t, std::size_t job) {
-      const std::size_t i = job / nx, k = job % nx;
-      std::vector<double> x0 = states_[train_[i]].state;
-      const double h = o_.state_step * std::max(std::abs(x0[k]), 1e-3);
-      x0[k] += h;
-      Eigen::VectorXd Phi, B;
-      try {
-        two_beats(*emulators[t], i, x0, Phi, B, false);
-      } catch (const SolverError& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        failure = e.what();
-        return;
-      }
-      dPhi_dx[i].col(static_cast<Eigen::Index>(k)) = Phi / h;  // the base is subtracted below
-      dB_dx[i].col(static_cast<Eigen::Index>(k)) = B / h;
-    });
-    // Weight columns: one emulator per weight, all samples.
-    parallel_for(
-        np, o_.threads, [](int) {},
-        [&](int, std::size_t p) {
-          surrogate::EmulatorModel m = set_.model;
-          weight(m, weights_[p]) += o_.weight_step;
-          const surrogate::Emulator e(m);
-          for (std::size_t i = 0; i < ns; ++i) {
-            Eigen::VectorXd Phi, B;
-            try {
+    // Base runs, then the columns of the states and of the weights (one emulator per weight).
+    try {
+      for_each_sample_parallel(set_.model, ns, o_.threads, [&](const surrogate::Emulator& e, std::size_t i) {
+        two_beats(e, i, states_[train_[i]].state, Phi0[i], B0[i], true);
+        return true;
+      });
+      for_each_sample_parallel(set_.model, ns * nx, o_.threads, [&](const surrogate::Emulator& e, std::size_t job) {
+        const std::size_t i = job / nx, k = job % nx;
+        std::vector<double> x0 = states_[train_[i]].state;
+        const double h = o_.state_step * std::max(std::abs(x0[k]), 1e-3);
+        x0[k] += h;
+        Eigen::VectorXd Phi, B;
+        two_beats(e, i, x0, Phi, B, false);
+        dPhi_dx[i].col(static_cast<Eigen::Index>(k)) = (Phi - Phi0[i]) / h;
+        dB_dx[i].col(static_cast<Eigen::Index>(k)) = (B - B0[i]) / h;
+        return true;
+      });
+      parallel_for(
+          np, o_.threads, [](int) {},
+          [&](int, std::size_t p) {
+            surrogate::EmulatorModel m = set_.model;
+            weight(m, weights_[p]) += o_.weight_step;
+            const surrogate::Emulator e(m);
+            for (std::size_t i = 0; i < ns; ++i) {
+              Eigen::VectorXd Phi, B;
               two_beats(e, i, states_[train_[i]].state, Phi, B, false);
-            } catch (const SolverError& err) {
-              std::lock_guard<std::mutex> lock(mutex);
-              failure = err.what();
-              return;
+              dPhi_dw[i].col(static_cast<Eigen::Index>(p)) = (Phi - Phi0[i]) / o_.weight_step;
+              dB_dw[i].col(static_cast<Eigen::Index>(p)) = (B - B0[i]) / o_.weight_step;
             }
-            dPhi_dw[i].col(static_cast<Eigen::Index>(p)) = Phi / o_.weight_step;
-            dB_dw[i].col(static_cast<Eigen::Index>(p)) = B / o_.weight_step;
-          }
-        });
-    if (!failure.empty()) throw SolverError("closed-loop fit: a two-beat run failed: " + failure);
+          });
+    } catch (const SolverError& e) {
+      throw SolverError(std::string("closed-loop fit: a two-beat run failed: ") + e.what());
+    }
     ClosedLoopLinearization lin;
     lin.J.resize(static_cast<Eigen::Index>(ns * nb), static_cast<Eigen::Index>(np));
     lin.e.resize(static_cast<Eigen::Index>(ns * nb));
     for (std::size_t i = 0; i < ns; ++i) {
       const std::size_t s = train_[i];
-      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(nx); ++k) {
-        const double h = o_.state_step * std::max(std::abs(states_[s].state[k]), 1e-3);
-        dPhi_dx[i].col(k) -= Phi0[i] / h;
-        dB_dx[i].col(k) -= B0[i] / h;
-      }
-      for (std::size_t p = 0; p < np; ++p) {
-        dPhi_dw[i].col(p) -= Phi0[i] / o_.weight_step;
-        dB_dw[i].col(p) -= B0[i] / o_.weight_step;
-      }
-      // (I − M) dx = ∂Φ₂/∂w with c·dx = 0, in least squares.
-      const std::vector<double> c = volume_gradient(set_.model, set_.overrides[s], nx);
+      // (I − M) dx = ∂Φ₂/∂w with c·dx = 0, in least squares (c depends on the case only: kept).
+      auto& c = volume_gradients_[s];
+      if (c.empty()) c = volume_gradient(set_.model, set_.overrides[s], nx);
       Eigen::MatrixXd K(nx + 1, nx);
       K.topRows(nx) = Eigen::MatrixXd::Identity(nx, nx) - dPhi_dx[i];
       K.row(nx) = Eigen::Map<const Eigen::RowVectorXd>(c.data(), static_cast<Eigen::Index>(nx));
@@ -426,10 +366,10 @@ class ClosedLoopFit {
       parallel_for(
           cols.size() + 1, o_.threads, [](int) {},
           [&](int, std::size_t k) {
-            surrogate::EmulatorModel m = set_.model;
-            if (k < cols.size()) weight(m, weights_[cols[k]]) += o_.weight_step;
+            surrogate::ChamberNet net = set_.model.chambers[c];
+            if (k < cols.size()) weight(net, weights_[cols[k]]) += o_.weight_step;
             for (std::size_t i = 0; i < ns; ++i) {
-              const auto d = teacher_forced_error(m.chambers[c], set_.chambers[c], train_[i], o_.warmup_beats, set_.model.dt);
+              const auto d = teacher_forced_error(net, set_.chambers[c], train_[i], o_.warmup_beats, set_.model.dt);
               const Eigen::Map<const Eigen::VectorXd> dv(d.data(), steps);
               if (k < cols.size()) {
                 Jc[i].col(static_cast<Eigen::Index>(k)) = rt * dv / o_.weight_step;
@@ -474,6 +414,7 @@ class ClosedLoopFit {
   std::vector<Weight> weights_;
   std::vector<std::size_t> train_, validation_;
   std::vector<CycleState> states_;  ///< per set sample
+  std::map<std::size_t, std::vector<double>> volume_gradients_;  ///< per set sample (volume_gradient)
 };
 
 }  // namespace

@@ -3,7 +3,6 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -11,7 +10,6 @@
 #include <mutex>
 #include <random>
 #include <sstream>
-#include <thread>
 
 #include "core/errors.hpp"
 #include "core/text_file.hpp"
@@ -26,6 +24,7 @@
 #include "training/train/closed_loop_fit.hpp"
 #include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/ru_response.hpp"
+#include "training/train/sample_parallel.hpp"
 
 namespace heartemu::training {
 
@@ -41,9 +40,6 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& v, d
   return (1 - a) * v[k - 1] + a * v[k];
 }
 
-}  // namespace
-
-namespace {
 /// out = the array's values (fallback for an entry of another type); unchanged when the key is absent.
 template <typename T>
 void assign_array(const toml::array* a, std::vector<T>& out, const T& fallback) {
@@ -51,6 +47,7 @@ void assign_array(const toml::array* a, std::vector<T>& out, const T& fallback) 
   out.clear();
   for (const auto& v : *a) out.push_back(v.value_or(fallback));
 }
+
 }  // namespace
 
 TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
@@ -446,22 +443,6 @@ void start_from_weights(TrainingSet& set, const std::string& path) {
     }
     net.layers = other.layers;
   }
-}
-
-/// Calls work(emulator, i) for i = 0 .. n−1 over `threads` threads, each with its own Emulator of
-/// `model` (the network scratch is per emulator); work returns false to stop the others.
-void for_each_sample_parallel(const surrogate::EmulatorModel& model, std::size_t n, int threads,
-                              const std::function<bool(const surrogate::Emulator&, std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  auto run = [&]() {
-    const surrogate::Emulator emulator(model);
-    for (std::size_t i = next++; i < n; i = next++) {
-      if (!work(emulator, i)) next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(run);
-  for (auto& th : pool) th.join();
 }
 
 /// The sensitivity options of a spec's biomarker term (windows and chambers; the rest default).
