@@ -5,9 +5,10 @@ file(GLOB HEARTEMU_SURROGATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 heartemu_add_library(heartemu_surrogate SOURCES ${HEARTEMU_SURROGATE_SOURCES}
   LINKS heartemu_lumped heartemu_circulation heartemu_training heartemu::toml)
 target_link_libraries(heartemu_surrogate PRIVATE heartemu::torch)
-# The per-step network kernels: -ffast-math lets glibc's libmvec supply SIMD tanh/exp (simd_math.cpp).
+# The per-step kernels: -ffast-math lets glibc's libmvec supply SIMD tanh/exp/cbrt/atan (simd_math.cpp,
+# eliminated_chambers.cpp).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(simd_math.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
+  set_source_files_properties(simd_math.cpp eliminated_chambers.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
 endif()
 
 # heartemu_train: `heartemu train` (training/train/): datasets -> trajectories -> libtorch fit.

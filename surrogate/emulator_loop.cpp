@@ -5,75 +5,16 @@
 #include <stdexcept>
 
 #include "core/small_lu.hpp"
+#include "surrogate/eliminated_chambers.hpp"
 
 namespace heartemu::surrogate {
 
-namespace {
-
-/// The moments of an implicit step eliminated at the new volume V, with what the pressure needs:
-/// λ_f, dλ/dV and the derivatives of μ0, μ1 in V.
-struct EliminatedMoments {
-  double ve = 0.0, s = 1.0;     ///< effective cavity volume and dve/dV
-  double lambda = 1.0, a = 0.0;  ///< λ_f and dλ/dV
-  double mu0 = 0.0, dmu0 = 0.0, mu1 = 0.0, dmu1 = 0.0;
-};
-
-EliminatedMoments eliminated_moments(const ChamberWall& w, double V, double P, double g, double h_V, double h_mu0,
-                                     double h_mu1) {
-  const auto& geo = w.geometry;
-  const auto& rdq = w.rdq20;
-  EliminatedMoments m;
-  // Effective cavity volume (one_fibre.hpp) and its first two derivatives in V.
-  m.ve = lumped::safe_cavity_volume(V);
-  const bool soft = V < lumped::kSoftCavityVolume;
-  m.s = soft ? m.ve / lumped::kSoftCavityVolume : 1.0;            // dve/dV
-  const double ds = soft ? m.s / lumped::kSoftCavityVolume : 0.0;  // d²ve/dV²
-  m.lambda = lumped::fibre_stretch(V, geo);
-  const double l2 = m.lambda * m.lambda;
-  const double K = 1.0 / (geo.V_wall + 3.0 * geo.V_cav0);
-  m.a = m.s * K / l2;                                              // dλ/dV
-  const double da = K * (ds / l2 - 2.0 * m.s * m.a / (l2 * m.lambda));
-  // Shortening velocity from the discrete volume rate of the step.
-  const double Vdot = (V - h_V) / g;
-  const double v = -m.a * Vdot;
-  const double dv = -(da * Vdot + m.a / g);
-  double r = rdq.r0, dr = 0.0;
-  if (w.lengthening_detachment) {
-    r += rdq.alpha * std::abs(v);
-    dr = rdq.alpha * (v >= 0.0 ? dv : -dv);
-  } else if (v > 0.0) {
-    r += rdq.alpha * v;
-    dr = rdq.alpha * dv;
-  }
-  const double D = 1.0 + g * r;
-  m.mu0 = (g * P * rdq.mu0_fP + h_mu0) / D;
-  m.dmu0 = -m.mu0 * g * dr / D;
-  m.mu1 = (g * (P * rdq.mu1_fP - v * m.mu0) + h_mu1) / D;
-  m.dmu1 = (-g * (dv * m.mu0 + v * m.dmu0) - m.mu1 * g * dr) / D;
-  return m;
-}
-
-}  // namespace
-
 ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, double V, double P, double g, double h_V,
                                                       double h_mu0, double h_mu1) {
-  const auto& geo = w.geometry;
-  const auto& rdq = w.rdq20;
-  const EliminatedMoments m = eliminated_moments(w, V, P, g, h_V, h_mu0, h_mu1);
-  const double SL = rdq.SL0 * m.lambda;
-  const double f = cell::rdq20_single_overlap(SL, rdq);
-  const double df = cell::rdq20_single_overlap_derivative(SL, rdq) * rdq.SL0 * m.a;
-  const double Ta = rdq.a_XB * m.mu1 * f;
-  const double dTa = rdq.a_XB * (m.dmu1 * f + m.mu1 * df);
-  const double sigma = lumped::passive_fibre_stress(m.lambda, w.passive) + Ta;
-  const double dsigma = lumped::passive_fibre_stress_derivative(m.lambda, w.passive) * m.a + dTa;
-  const double G = std::log1p(geo.V_wall / m.ve) / 3.0;
-  const double dG = -geo.V_wall * m.s / (3.0 * m.ve * (m.ve + geo.V_wall));
+  const EliminatedChamberBlock block({w});
   ChamberPressureDerivative out;
-  out.p = lumped::kMmHgPerKPa * sigma * G;
-  out.dpdV = lumped::kMmHgPerKPa * (dsigma * G + sigma * dG);
-  out.mu0 = m.mu0;
-  out.mu1 = m.mu1;
+  double lambda = 0.0;
+  evaluate_eliminated_chambers(block, g, {&V, &P, &h_V, &h_mu0, &h_mu1, &out.p, &out.dpdV, &out.mu0, &out.mu1, &lambda});
   return out;
 }
 
@@ -108,6 +49,7 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
     return static_cast<int>(unknowns_.size()) - 1;
   };
   nodes_.resize(d.nodes.size());
+  std::vector<ChamberWall> ordered_walls;
   slot_.assign(chambers.size(), -1);
   for (std::size_t i = 0; i < d.nodes.size(); ++i) {
     Node& n = nodes_[i];
@@ -115,9 +57,10 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
     if (n.kind == circulation::NodeKind::chamber) {
       const auto it = std::find(chambers.begin(), chambers.end(), d.nodes[i].name);
       Chamber c;
-      c.wall = walls[static_cast<std::size_t>(it - chambers.begin())];
+      ordered_walls.push_back(walls[static_cast<std::size_t>(it - chambers.begin())]);
       n.state = unknown("V_" + d.nodes[i].name);
       c.V = unknowns_.back();  // index into y
+      c.state = n.state;
       c.mu0 = network.state_index(d.nodes[i].name + ".mu0");
       c.mu1 = network.state_index(d.nodes[i].name + ".mu1");
       if (c.mu0 < 0 || c.mu1 < 0) throw std::logic_error("EmulatorLoopStepper: chamber " + d.nodes[i].name + " has no moments");
@@ -140,11 +83,25 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
     br.R_series = nodes_[br.to].kind == circulation::NodeKind::compliance ? nodes_[br.to].R_upstream : 0.0;
     br.valve = circulation::ValveLogResistances(p.branches[b].valve);
     if (br.L > 0.0) br.state = unknown("Q_" + d.branches[b].name);
+    if (br.kind == circulation::BranchKind::valve) {
+      br.valve_slot = static_cast<int>(valve_branches_.size());
+      valve_branches_.push_back(static_cast<int>(b));
+      valve_log_min_.push_back(br.valve.log_min);
+      valve_log_max_.push_back(br.valve.log_max);
+    }
     branches_.push_back(br);
   }
   for (std::size_t c = 0; c < chambers.size(); ++c) {
     if (slot_[c] < 0) throw std::invalid_argument("EmulatorLoopStepper: chamber " + chambers[c] + " is not in the network");
   }
+  block_ = EliminatedChamberBlock(ordered_walls);
+  const std::size_t nc = chambers_.size(), nv = valve_branches_.size();
+  for (auto* a : {&chamber_P_, &chamber_V_, &chamber_hV_, &chamber_hmu0_, &chamber_hmu1_, &chamber_p_, &chamber_dpdV_,
+                  &chamber_mu0_, &chamber_mu1_, &chamber_lambda_}) {
+    a->assign(nc, 0.0);
+  }
+  stretch_.assign(nc, 1.0);
+  for (auto* a : {&valve_dp_, &valve_R_, &valve_dR_}) a->assign(nv, 0.0);
   const std::size_t n = unknowns_.size();
   x_.resize(n);
   F_.resize(n);
@@ -154,19 +111,34 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
   dpdx_.resize(nodes_.size());
 }
 
+void EmulatorLoopStepper::evaluate_chambers(const double* x, double g) {
+  for (std::size_t c = 0; c < chambers_.size(); ++c) chamber_V_[c] = x[chambers_[c].state];
+  evaluate_eliminated_chambers(block_, g,
+                               {chamber_V_.data(), chamber_P_.data(), chamber_hV_.data(), chamber_hmu0_.data(),
+                                chamber_hmu1_.data(), chamber_p_.data(), chamber_dpdV_.data(), chamber_mu0_.data(),
+                                chamber_mu1_.data(), chamber_lambda_.data()});
+}
+
 void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian) {
   const std::size_t n = unknowns_.size();
+  evaluate_chambers(x, g);
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& node = nodes_[i];
-    if (node.chamber >= 0) {
-      const Chamber& c = chambers_[node.chamber];
-      const ChamberPressureDerivative pc =
-          eliminated_chamber_pressure(c.wall, x[node.state], c.P, g, h_full[unknowns_[node.state]], h_full[c.mu0], h_full[c.mu1]);
-      pressure_[i] = pc.p;
-      dpdx_[i] = pc.dpdV;
-    } else {
-      pressure_[i] = x[node.state];
-      dpdx_[i] = 1.0;
+    pressure_[i] = node.chamber >= 0 ? chamber_p_[node.chamber] : x[node.state];
+    dpdx_[i] = node.chamber >= 0 ? chamber_dpdV_[node.chamber] : 1.0;
+  }
+  // The valves' resistances, all at once.
+  for (std::size_t k = 0; k < valve_branches_.size(); ++k) {
+    const Branch& br = branches_[valve_branches_[k]];
+    valve_dp_[k] = pressure_[br.from] - pressure_[br.to];
+  }
+  if (valve_law_ == circulation::ValveLaw::smooth) {
+    smooth_valve_resistances(static_cast<int>(valve_dp_.size()), valve_log_min_.data(), valve_log_max_.data(),
+                             valve_dp_.data(), valve_R_.data(), valve_dR_.data());
+  } else {
+    for (std::size_t k = 0; k < valve_branches_.size(); ++k) {
+      circulation::valve_resistance_and_slope(branches_[valve_branches_[k]].valve, valve_law_, valve_dp_[k], valve_R_[k],
+                                              valve_dR_[k]);
     }
   }
   // f into F_, ∂f/∂x into J_.
@@ -175,10 +147,9 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
   for (const Branch& br : branches_) {
     const double dp = pressure_[br.from] - pressure_[br.to];
     double Rt = br.R + br.R_series, dR = 0.0;
-    if (br.kind == circulation::BranchKind::valve) {
-      double Rv;
-      circulation::valve_resistance_and_slope(br.valve, valve_law_, dp, Rv, dR);
-      Rt = Rv + br.R_series;
+    if (br.valve_slot >= 0) {
+      Rt = valve_R_[br.valve_slot] + br.R_series;
+      dR = valve_dR_[br.valve_slot];
     }
     const int sf = nodes_[br.from].state, st = nodes_[br.to].state;
     double Q, dQ_ddp = 0.0;
@@ -225,6 +196,11 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
   const double g = (bdf2 ? 2.0 / 3.0 : 1.0) * dt;
   history_.resize(y.size());
   for (std::size_t i = 0; i < y.size(); ++i) history_[i] = bdf2 ? (4.0 * y[i] - previous_[i]) / 3.0 : y[i];
+  for (std::size_t c = 0; c < chambers_.size(); ++c) {
+    chamber_hV_[c] = history_[chambers_[c].V];
+    chamber_hmu0_[c] = history_[chambers_[c].mu0];
+    chamber_hmu1_[c] = history_[chambers_[c].mu1];
+  }
   // Predictor: quadratic extrapolation 3yₙ − 3yₙ₋₁ + yₙ₋₂ after two steps of this dt, else linear.
   const bool quadratic = bdf2 && has_older_;
   for (std::size_t k = 0; k < n; ++k) {
@@ -259,11 +235,11 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
   }
   shift_history(y, dt);
   for (std::size_t k = 0; k < n; ++k) y[unknowns_[k]] = x_[k];
-  for (Chamber& c : chambers_) {  // the moments at the new volumes (no pressure needed)
-    const EliminatedMoments m = eliminated_moments(c.wall, y[c.V], c.P, g, history_[c.V], history_[c.mu0], history_[c.mu1]);
-    y[c.mu0] = m.mu0;
-    y[c.mu1] = m.mu1;
-    c.lambda = m.lambda;
+  evaluate_chambers(x_.data(), g);  // the moments at the new volumes
+  for (std::size_t c = 0; c < chambers_.size(); ++c) {
+    y[chambers_[c].mu0] = chamber_mu0_[c];
+    y[chambers_[c].mu1] = chamber_mu1_[c];
+    stretch_[c] = chamber_lambda_[c];
   }
   return true;
 }

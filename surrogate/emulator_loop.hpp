@@ -28,6 +28,7 @@
 
 #include "fom/circulation/circulation_parameters.hpp"
 #include "fom/circulation/network.hpp"
+#include "surrogate/eliminated_chambers.hpp"
 #include "surrogate/latent_chamber.hpp"
 
 namespace heartemu::surrogate {
@@ -53,9 +54,9 @@ class EmulatorLoopStepper {
   EmulatorLoopStepper(const circulation::Network& network, const circulation::CirculationParameters& p,
                       const std::vector<std::string>& chambers, const std::vector<ChamberWall>& walls);
   /// The permissivity P̄ of chamber chambers[c] (constructor order) for the next step.
-  void set_permissivity(std::size_t c, double P) { chambers_[slot_[c]].P = P; }
+  void set_permissivity(std::size_t c, double P) { chamber_P_[slot_[c]] = P; }
   /// The fibre stretch λ_f of chamber chambers[c] at the volume of the last successful step.
-  double stretch(std::size_t c) const { return chambers_[slot_[c]].lambda; }
+  double stretch(std::size_t c) const { return stretch_[slot_[c]]; }
   /// One step of y (the network's full state) over dt: BDF2 after a step of the same dt, implicit
   /// Euler otherwise. false when Newton does not converge (y unchanged, history kept).
   bool step(double dt, std::vector<double>& y);
@@ -70,10 +71,8 @@ class EmulatorLoopStepper {
 
  private:
   struct Chamber {
-    ChamberWall wall;
     int V = -1, mu0 = -1, mu1 = -1;  ///< indices into y
-    double P = 0.0;
-    double lambda = 1.0;  ///< λ_f at the last step's new volume
+    int state = -1;                  ///< V's index into x
   };
   struct Node {
     circulation::NodeKind kind;
@@ -87,12 +86,24 @@ class EmulatorLoopStepper {
     int state = -1;          ///< into x (inertial branches)
     double R = 0.0, L = 0.0, R_series = 0.0;
     circulation::ValveLogResistances valve{circulation::ValveParameters{}};
+    int valve_slot = -1;  ///< into the valve arrays (valves only)
   };
+  /// The chambers' pressures and slopes at the volumes in x (into pressure_, dpdx_), and their
+  /// moments and stretches (into the chamber arrays).
+  void evaluate_chambers(const double* x, double g);
   /// F(x) = x − h − g f(x) and, with_jacobian, J = I − g ∂f/∂x at x (n×n row-major).
   void residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian);
   /// y_before becomes yₙ₋₁ (and yₙ₋₁ becomes yₙ₋₂ when that step had the same dt).
   void shift_history(const std::vector<double>& y_before, double dt);
   std::vector<Chamber> chambers_;  ///< in network node order
+  EliminatedChamberBlock block_;   ///< their walls, in the same order
+  /// Per chamber (chambers_ order): permissivity of the step, history terms, and what
+  /// evaluate_eliminated_chambers returns; stretch_ at the last accepted step.
+  std::vector<double> chamber_P_, chamber_V_, chamber_hV_, chamber_hmu0_, chamber_hmu1_, chamber_p_, chamber_dpdV_,
+      chamber_mu0_, chamber_mu1_, chamber_lambda_, stretch_;
+  /// Per valve: log10 R_min, log10 R_max, pressure drop, resistance and slope.
+  std::vector<double> valve_log_min_, valve_log_max_, valve_dp_, valve_R_, valve_dR_;
+  std::vector<int> valve_branches_;
   std::vector<int> slot_;          ///< constructor order -> chambers_
   std::vector<Node> nodes_;
   std::vector<Branch> branches_;

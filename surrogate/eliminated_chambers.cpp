@@ -1,0 +1,131 @@
+// Compiled with -ffast-math -fopenmp-simd (surrogate/CMakeLists.txt) so that the loops over chambers
+// and valves call glibc's vector cbrt/exp/expm1/log1p/atan. No NaN or inf logic here (the stepper
+// checks its updates), and no inline function of another header is called here: under -ffast-math
+// its out-of-line copy could be the one the linker keeps for every other translation unit.
+#include "surrogate/eliminated_chambers.hpp"
+
+#include <cmath>
+
+// AVX2 (4 doubles) where the CPU has it: one vector for the four chambers and the four valves of a
+// closed loop (an AVX-512 clone would vectorize by 8 and leave n = 4 to its scalar remainder).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define HEARTEMU_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define HEARTEMU_SIMD_CLONES
+#endif
+
+namespace heartemu::surrogate {
+
+EliminatedChamberBlock::EliminatedChamberBlock(const std::vector<ChamberWall>& walls) {
+  for (const ChamberWall& w : walls) {
+    const auto& geo = w.geometry;
+    V_wall.push_back(geo.V_wall);
+    stretch_denominator.push_back(1.0 + 3.0 * geo.V_cav0 / geo.V_wall);
+    K.push_back(1.0 / (geo.V_wall + 3.0 * geo.V_cav0));
+    C.push_back(w.passive.C);
+    k.push_back(w.passive.k);
+    C_c.push_back(w.passive.C_c);
+    k_c.push_back(w.passive.k_c);
+    lambda_c.push_back(w.passive.lambda_c);
+    r0.push_back(w.rdq20.r0);
+    alpha.push_back(w.rdq20.alpha);
+    mu0_fP.push_back(w.rdq20.mu0_fP);
+    mu1_fP.push_back(w.rdq20.mu1_fP);
+    a_XB.push_back(w.rdq20.a_XB);
+    SL0.push_back(w.rdq20.SL0);
+    LA.push_back(w.rdq20.LA);
+    LB.push_back(w.rdq20.LB);
+    LM.push_back(w.rdq20.LM);
+    detach_on_lengthening.push_back(w.lengthening_detachment ? 1.0 : 0.0);
+  }
+}
+
+HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBlock& b, double g,
+                                                       const EliminatedChamberArrays& a) {
+  constexpr double Vs = lumped::kSoftCavityVolume;
+  const int n = b.size();
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    // Effective cavity volume and its first two derivatives in V (one_fibre.hpp).
+    const double V = a.V[i];
+    const bool soft = V < Vs;
+    const double soft_volume = Vs * std::exp(std::fmax((V - Vs) / Vs, -50.0));  // (no call in a branch: SIMD)
+    const double ve = soft ? soft_volume : V;
+    const double s = soft ? ve / Vs : 1.0;  // dve/dV
+    const double ds = soft ? s / Vs : 0.0;  // d²ve/dV²
+    // Fibre stretch, dλ/dV and d²λ/dV².
+    const double Vw = b.V_wall[i];
+    const double lambda = std::cbrt((1.0 + 3.0 * ve / Vw) / b.stretch_denominator[i]);
+    const double l2 = lambda * lambda;
+    const double K = b.K[i];
+    const double dl = s * K / l2;
+    const double ddl = K * (ds / l2 - 2.0 * s * dl / (l2 * lambda));
+    // Shortening velocity from the step's discrete volume rate, detachment rate.
+    const double Vdot = (V - a.h_V[i]) / g;
+    const double v = -dl * Vdot;
+    const double dv = -(ddl * Vdot + dl / g);
+    const bool symmetric = b.detach_on_lengthening[i] > 0.5;
+    const double speed = symmetric ? std::fabs(v) : std::fmax(v, 0.0);
+    const double dspeed = symmetric ? (v >= 0.0 ? dv : -dv) : (v > 0.0 ? dv : 0.0);
+    const double r = b.r0[i] + b.alpha[i] * speed;
+    const double dr = b.alpha[i] * dspeed;
+    // The two linear moment equations of the step, solved at V.
+    const double D = 1.0 + g * r;
+    const double P = a.P[i];
+    const double mu0 = (g * P * b.mu0_fP[i] + a.h_mu0[i]) / D;
+    const double dmu0 = -mu0 * g * dr / D;
+    const double mu1 = (g * (P * b.mu1_fP[i] - v * mu0) + a.h_mu1[i]) / D;
+    const double dmu1 = (-g * (dv * mu0 + v * dmu0) - mu1 * g * dr) / D;
+    // Single-overlap function f_SO(SL) of RDQ20 and its slope (fom/cell/rdq20_model.cpp).
+    const double SL = b.SL0[i] * lambda;
+    const double LA = b.LA[i], LB = b.LB[i], LM = b.LM[i];
+    const double h = 0.5 * (LM - LB);
+    // f is continuous and piecewise linear: rising (LA, LM], rising at half the slope to 1 at
+    // 2LA − LB, 1 up to 2LA + LB, falling to 0 at 2LA + LM; hence the min/max form (no branches).
+    const double rise = std::fmin((SL - LA) / h, (SL + LM - 2.0 * LA) / (2.0 * h));
+    const double f = std::fmax(0.0, std::fmin(std::fmin(rise, 1.0), (LM + 2.0 * LA - SL) / (2.0 * h)));
+    // Its slope with the intervals closed on the left, as rdq20_single_overlap_derivative.
+    const bool steep = (SL >= LA) & (SL < LM);
+    const bool gentle = (SL >= LM) & (SL < 2.0 * LA - LB);
+    const bool falling = (SL >= 2.0 * LA + LB) & (SL < 2.0 * LA + LM);
+    const double df_dSL = steep ? 1.0 / h : gentle ? 0.5 / h : falling ? -0.5 / h : 0.0;
+    const double Ta = b.a_XB[i] * mu1 * f;
+    const double dTa = b.a_XB[i] * (dmu1 * f + mu1 * df_dSL * b.SL0[i] * dl);
+    // Passive fibre stress (exponential law and compressive branch, one_fibre.hpp).
+    const double e = std::expm1(b.k[i] * (lambda - 1.0));
+    double sigma = b.C[i] * e;
+    double dsigma = b.C[i] * b.k[i] * (e + 1.0);
+    const double u = b.k_c[i] * (b.lambda_c[i] - lambda);
+    const double eu = std::expm1(u);
+    const bool compressed = lambda < b.lambda_c[i];
+    const double C_c = b.C_c[i], k_c = b.k_c[i];  // (loaded outside the selects: SIMD)
+    sigma -= compressed ? C_c * (eu - u) : 0.0;
+    dsigma += compressed ? C_c * k_c * eu : 0.0;
+    // Cavity pressure p = σ ln(1 + V_wall/v_e)/3.
+    const double total = sigma + Ta;
+    const double dtotal = dsigma * dl + dTa;
+    const double G = std::log1p(Vw / ve) / 3.0;
+    const double dG = -Vw * s / (3.0 * ve * (ve + Vw));
+    a.p[i] = lumped::kMmHgPerKPa * total * G;
+    a.dpdV[i] = lumped::kMmHgPerKPa * (dtotal * G + total * dG);
+    a.mu0[i] = mu0;
+    a.mu1[i] = mu1;
+    a.lambda[i] = lambda;
+  }
+}
+
+HEARTEMU_SIMD_CLONES void smooth_valve_resistances(int n, const double* log_min, const double* log_max,
+                                                   const double* dp, double* R, double* dR) {
+  constexpr double pi = 3.14159265358979323846;
+  constexpr double ln10 = 2.30258509299404568402;
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    const double s = 100.0 * pi * dp[i];
+    const double h = 0.5 - std::atan(s) / pi;  // H(−dp)
+    const double span = log_max[i] - log_min[i];
+    R[i] = std::exp(ln10 * (log_min[i] + span * h));
+    dR[i] = R[i] * ln10 * span * (-100.0 / (1.0 + s * s));
+  }
+}
+
+}  // namespace heartemu::surrogate
