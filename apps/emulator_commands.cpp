@@ -2,6 +2,7 @@
 #include "apps/guarded.hpp"
 
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -149,26 +150,43 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     std::vector<std::string> errors(rows.size());
     const int threads = std::max(1, std::min<int>(o.threads, static_cast<int>(rows.size())));
     const auto t0 = std::chrono::steady_clock::now();
+    // Each thread takes an interleaved share of the samples and runs it in lockstep batches of
+    // eight (Emulator::query_batch), each lane warm-started from the query it finished.
     auto work = [&](int tid) {
       const surrogate::Emulator emulator(model, backend);
-      surrogate::QueryOptions qo;
+      std::vector<std::size_t> share;
+      std::vector<std::vector<std::string>> sets;
       for (std::size_t i = tid; i < rows.size(); i += threads) {
         std::vector<std::string> ov = o.overrides;
         for (std::size_t k = 0; k < keys.size(); ++k) ov.push_back(keys[k] + "=" + rows[i][k]);
-        try {
-          results[i] = emulator.query(ov, qo);
-          qo.initial_state = results[i].final_state;
-        } catch (const SolverError& e) {
-          errors[i] = e.what();
-        }
+        share.push_back(i);
+        sets.push_back(std::move(ov));
+      }
+      std::vector<std::string> share_errors;
+      std::vector<surrogate::QueryResult> share_results = emulator.query_batch(sets, {}, true, share_errors);
+      for (std::size_t k = 0; k < share.size(); ++k) {
+        results[share[k]] = std::move(share_results[k]);
+        errors[share[k]] = std::move(share_errors[k]);
       }
     };
     if (threads == 1) {
       work(0);
-    } else {
+    } else {  // (a worker's exception, e.g. an InputError for a bad value, is rethrown after the join)
+      std::vector<std::exception_ptr> failure(threads);
       std::vector<std::thread> pool;
-      for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+      for (int t = 0; t < threads; ++t) {
+        pool.emplace_back([&, t] {
+          try {
+            work(t);
+          } catch (...) {
+            failure[t] = std::current_exception();
+          }
+        });
+      }
       for (auto& t : pool) t.join();
+      for (const auto& f : failure) {
+        if (f) std::rethrow_exception(f);
+      }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<std::string> names;

@@ -6,7 +6,8 @@
 //   BM_emulator_beat    emulator beats (Eigen path, 10 per query); counters: ratio to the FOM, real-time factor
 //   BM_emulator_torch   the same with the libtorch evaluation of the networks
 //   BM_emulator_batch   100 queries at Latin-hypercube points of the training box, each to its limit
-//                       cycle from the previous one (as `query --samples` does); items = heartbeats
+//                       cycle from the previous one (as `query --samples` did before the lockstep batch); items = heartbeats
+//   BM_emulator_lockstep the same 100 queries eight at a time in lockstep SIMD (Emulator::query_batch)
 // Requirements (issue): a 0.8 s beat in < 0.8 ms (1000x real time), >= 1e4 beats/s in batch.
 #include <benchmark/benchmark.h>
 
@@ -77,24 +78,32 @@ void emulator_beat(benchmark::State& state, hs::Backend backend) {
 void BM_emulator_beat(benchmark::State& state) { emulator_beat(state, hs::Backend::eigen); }
 void BM_emulator_torch(benchmark::State& state) { emulator_beat(state, hs::Backend::torch); }
 
-void BM_emulator_batch(benchmark::State& state) {
-  const hs::Emulator e(model());
-  const auto& m = model();
+/// 100 Latin-hypercube points of the model's training box, as --set lists.
+std::vector<std::vector<std::string>> batch_points() {
   std::vector<const hs::ModelInput*> free;
-  for (const auto& in : m.inputs) {
+  for (const auto& in : model().inputs) {
     if (in.max > in.min && in.key.find("segments") == std::string::npos) free.push_back(&in);
   }
-  const auto pts = heartemu::training::latin_hypercube(100, free.size(), 11, 1);
+  std::vector<std::vector<std::string>> sets;
+  for (const auto& p : heartemu::training::latin_hypercube(100, free.size(), 11, 1)) {
+    std::vector<std::string> ov;
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      ov.push_back(free[i]->key + "=" + std::to_string(free[i]->min + p[i] * (free[i]->max - free[i]->min)));
+    }
+    sets.push_back(std::move(ov));
+  }
+  return sets;
+}
+
+void BM_emulator_batch(benchmark::State& state) {
+  const hs::Emulator e(model());
+  const auto sets = batch_points();
   long beats = 0;
   const auto t0 = std::clock();
   for (auto _ : state) {
     hs::QueryOptions o;
     o.record = false;
-    for (const auto& p : pts) {
-      std::vector<std::string> ov;
-      for (std::size_t i = 0; i < free.size(); ++i) {
-        ov.push_back(free[i]->key + "=" + std::to_string(free[i]->min + p[i] * (free[i]->max - free[i]->min)));
-      }
+    for (const auto& ov : sets) {
       const hs::QueryResult r = e.query(ov, o);
       o.initial_state = r.final_state;
       beats += r.beats;
@@ -102,14 +111,33 @@ void BM_emulator_batch(benchmark::State& state) {
   }
   const double s = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
   state.counters["beats_per_second"] = beats / s;
-  state.counters["beats_per_query"] = static_cast<double>(beats) / (pts.size() * state.iterations());
+  state.counters["beats_per_query"] = static_cast<double>(beats) / (sets.size() * state.iterations());
   state.SetItemsProcessed(beats);
 }
 
 }  // namespace
 
+/// The same 100 queries in lockstep, eight lanes at a time (Emulator::query_batch, warm-started per lane).
+void BM_emulator_lockstep(benchmark::State& state) {
+  const hs::Emulator e(model());
+  const auto sets = batch_points();
+  long beats = 0;
+  const auto t0 = std::clock();
+  for (auto _ : state) {
+    hs::QueryOptions o;
+    o.record = false;
+    std::vector<std::string> errors;
+    for (const auto& r : e.query_batch(sets, o, true, errors)) beats += r.beats;
+  }
+  const double s = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+  state.counters["beats_per_second"] = beats / s;
+  state.counters["beats_per_query"] = static_cast<double>(beats) / (100.0 * state.iterations());
+  state.SetItemsProcessed(beats);
+}
+
 BENCHMARK(BM_lumped_fom)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_emulator_beat)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_emulator_torch)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_emulator_batch)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_emulator_lockstep)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();

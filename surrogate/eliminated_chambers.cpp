@@ -4,55 +4,92 @@
 // its out-of-line copy could be the one the linker keeps for every other translation unit.
 #include "surrogate/eliminated_chambers.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 // AVX2 (4 doubles) where the CPU has it: one vector for the four chambers and the four valves of a
 // closed loop (an AVX-512 clone would vectorize by 8 and leave n = 4 to its scalar remainder).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define HEARTEMU_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#define HEARTEMU_WIDE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define HEARTEMU_INLINE inline __attribute__((always_inline))
 #else
 #define HEARTEMU_SIMD_CLONES
+#define HEARTEMU_WIDE_CLONES
+#define HEARTEMU_INLINE inline
 #endif
 
 namespace heartemu::surrogate {
 
 EliminatedChamberBlock::EliminatedChamberBlock(const std::vector<ChamberWall>& walls) {
-  for (const ChamberWall& w : walls) {
-    const auto& geo = w.geometry;
-    V_wall.push_back(geo.V_wall);
-    stretch_denominator.push_back(1.0 + 3.0 * geo.V_cav0 / geo.V_wall);
-    K.push_back(1.0 / (geo.V_wall + 3.0 * geo.V_cav0));
-    C.push_back(w.passive.C);
-    k.push_back(w.passive.k);
-    C_c.push_back(w.passive.C_c);
-    k_c.push_back(w.passive.k_c);
-    lambda_c.push_back(w.passive.lambda_c);
-    r0.push_back(w.rdq20.r0);
-    alpha.push_back(w.rdq20.alpha);
-    mu0_fP.push_back(w.rdq20.mu0_fP);
-    mu1_fP.push_back(w.rdq20.mu1_fP);
-    a_XB.push_back(w.rdq20.a_XB);
-    SL0.push_back(w.rdq20.SL0);
-    LA.push_back(w.rdq20.LA);
-    LB.push_back(w.rdq20.LB);
-    LM.push_back(w.rdq20.LM);
-    detach_on_lengthening.push_back(w.lengthening_detachment ? 1.0 : 0.0);
+  resize(static_cast<int>(walls.size()));
+  for (std::size_t i = 0; i < walls.size(); ++i) set(static_cast<int>(i), walls[i]);
+}
+
+void EliminatedChamberBlock::resize(int n) {
+  for (auto* v : {&V_wall, &stretch_denominator, &K, &V_general, &C, &k, &C_c, &k_c, &lambda_c, &r0, &alpha, &mu0_fP, &mu1_fP, &a_XB,
+                  &SL0, &LA, &LB, &LM, &detach_on_lengthening}) {
+    v->assign(static_cast<std::size_t>(n), 0.0);
   }
 }
 
-HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBlock& b, double g,
-                                                       const EliminatedChamberArrays& a) {
+void EliminatedChamberBlock::copy_entry(int i, const EliminatedChamberBlock& o, int j) {
+  for (auto [to, from] : {std::pair{&V_wall, &o.V_wall}, {&stretch_denominator, &o.stretch_denominator}, {&K, &o.K},
+                          {&V_general, &o.V_general}, {&C, &o.C},
+                          {&k, &o.k}, {&C_c, &o.C_c}, {&k_c, &o.k_c}, {&lambda_c, &o.lambda_c}, {&r0, &o.r0},
+                          {&alpha, &o.alpha}, {&mu0_fP, &o.mu0_fP}, {&mu1_fP, &o.mu1_fP}, {&a_XB, &o.a_XB}, {&SL0, &o.SL0},
+                          {&LA, &o.LA}, {&LB, &o.LB}, {&LM, &o.LM}, {&detach_on_lengthening, &o.detach_on_lengthening}}) {
+    (*to)[i] = (*from)[j];
+  }
+}
+
+void EliminatedChamberBlock::set(int i, const ChamberWall& w) {
+  const auto& geo = w.geometry;
+  V_wall[i] = geo.V_wall;
+  stretch_denominator[i] = 1.0 + 3.0 * geo.V_cav0 / geo.V_wall;
+  K[i] = 1.0 / (geo.V_wall + 3.0 * geo.V_cav0);
+  C[i] = w.passive.C;
+  k[i] = w.passive.k;
+  C_c[i] = w.passive.C_c;
+  k_c[i] = w.passive.k_c;
+  lambda_c[i] = w.passive.lambda_c;
+  // λ = λ_c at v_e = V_wall (λ_c³ (1 + 3 V_cav0/V_wall) − 1)/3; a relative margin for rounding.
+  const double lc = w.passive.lambda_c;
+  const double V_compressive = geo.V_wall * (lc * lc * lc * stretch_denominator[i] - 1.0) / 3.0;
+  V_general[i] = std::max(lumped::kSoftCavityVolume, V_compressive * (1.0 + 1e-9) + 1e-9);
+  r0[i] = w.rdq20.r0;
+  alpha[i] = w.rdq20.alpha;
+  mu0_fP[i] = w.rdq20.mu0_fP;
+  mu1_fP[i] = w.rdq20.mu1_fP;
+  a_XB[i] = w.rdq20.a_XB;
+  SL0[i] = w.rdq20.SL0;
+  LA[i] = w.rdq20.LA;
+  LB[i] = w.rdq20.LB;
+  LM[i] = w.rdq20.LM;
+  detach_on_lengthening[i] = w.lengthening_detachment ? 1.0 : 0.0;
+}
+
+namespace {
+/// kGeneral false: every V ≥ V_s (no soft cavity) and above the volume of the compressive branch,
+/// so two of the five transcendental functions drop out (the common case; same values).
+template <bool kGeneral>
+HEARTEMU_INLINE void eliminated_chambers(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a) {
   constexpr double Vs = lumped::kSoftCavityVolume;
   const int n = b.size();
 #pragma omp simd
   for (int i = 0; i < n; ++i) {
     // Effective cavity volume and its first two derivatives in V (one_fibre.hpp).
     const double V = a.V[i];
-    const bool soft = V < Vs;
-    const double soft_volume = Vs * std::exp(std::fmax((V - Vs) / Vs, -50.0));  // (no call in a branch: SIMD)
-    const double ve = soft ? soft_volume : V;
-    const double s = soft ? ve / Vs : 1.0;  // dve/dV
-    const double ds = soft ? s / Vs : 0.0;  // d²ve/dV²
+    const double g = a.g[i];
+    double ve = V, s = 1.0, ds = 0.0;  // v_e, dve/dV, d²ve/dV²
+    if constexpr (kGeneral) {
+      const bool soft = V < Vs;
+      const double soft_volume = Vs * std::exp(std::fmax((V - Vs) / Vs, -50.0));  // (no call in a branch: SIMD)
+      ve = soft ? soft_volume : V;
+      s = soft ? ve / Vs : 1.0;
+      ds = soft ? s / Vs : 0.0;
+    }
     // Fibre stretch, dλ/dV and d²λ/dV².
     const double Vw = b.V_wall[i];
     const double lambda = std::cbrt((1.0 + 3.0 * ve / Vw) / b.stretch_denominator[i]);
@@ -95,12 +132,14 @@ HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBl
     const double e = std::expm1(b.k[i] * (lambda - 1.0));
     double sigma = b.C[i] * e;
     double dsigma = b.C[i] * b.k[i] * (e + 1.0);
-    const double u = b.k_c[i] * (b.lambda_c[i] - lambda);
-    const double eu = std::expm1(u);
-    const bool compressed = lambda < b.lambda_c[i];
-    const double C_c = b.C_c[i], k_c = b.k_c[i];  // (loaded outside the selects: SIMD)
-    sigma -= compressed ? C_c * (eu - u) : 0.0;
-    dsigma += compressed ? C_c * k_c * eu : 0.0;
+    if constexpr (kGeneral) {
+      const double u = b.k_c[i] * (b.lambda_c[i] - lambda);
+      const double eu = std::expm1(u);
+      const bool compressed = lambda < b.lambda_c[i];
+      const double C_c = b.C_c[i], k_c = b.k_c[i];  // (loaded outside the selects: SIMD)
+      sigma -= compressed ? C_c * (eu - u) : 0.0;
+      dsigma += compressed ? C_c * k_c * eu : 0.0;
+    }
     // Cavity pressure p = σ ln(1 + V_wall/v_e)/3.
     const double total = sigma + Ta;
     const double dtotal = dsigma * dl + dTa;
@@ -114,8 +153,35 @@ HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBl
   }
 }
 
-HEARTEMU_SIMD_CLONES void smooth_valve_resistances(int n, const double* log_min, const double* log_max,
-                                                   const double* dp, double* R, double* dR) {
+/// Whether an entry is soft (V < V_s) or may be on the compressive branch (V below the volume at
+/// λ_c: v_e ≥ V, so V ≥ that volume rules it out).
+HEARTEMU_INLINE bool needs_general(const EliminatedChamberBlock& b, const double* V) {
+  bool any = false;
+  for (int i = 0; i < b.size(); ++i) any |= V[i] < b.V_general[i];
+  return any;
+}
+
+}  // namespace
+
+HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a) {
+  if (needs_general(b, a.V)) {
+    eliminated_chambers<true>(b, a);
+  } else {
+    eliminated_chambers<false>(b, a);
+  }
+}
+
+HEARTEMU_WIDE_CLONES void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a) {
+  if (needs_general(b, a.V)) {
+    eliminated_chambers<true>(b, a);
+  } else {
+    eliminated_chambers<false>(b, a);
+  }
+}
+
+namespace {
+HEARTEMU_INLINE void smooth_valves(int n, const double* log_min, const double* log_max, const double* dp, double* R,
+                                   double* dR) {
   constexpr double pi = 3.14159265358979323846;
   constexpr double ln10 = 2.30258509299404568402;
 #pragma omp simd
@@ -126,6 +192,17 @@ HEARTEMU_SIMD_CLONES void smooth_valve_resistances(int n, const double* log_min,
     R[i] = std::exp(ln10 * (log_min[i] + span * h));
     dR[i] = R[i] * ln10 * span * (-100.0 / (1.0 + s * s));
   }
+}
+}  // namespace
+
+HEARTEMU_SIMD_CLONES void smooth_valve_resistances(int n, const double* log_min, const double* log_max,
+                                                   const double* dp, double* R, double* dR) {
+  smooth_valves(n, log_min, log_max, dp, R, dR);
+}
+
+HEARTEMU_WIDE_CLONES void smooth_valve_resistances_wide(int n, const double* log_min, const double* log_max,
+                                                        const double* dp, double* R, double* dR) {
+  smooth_valves(n, log_min, log_max, dp, R, dR);
 }
 
 }  // namespace heartemu::surrogate

@@ -22,25 +22,41 @@ namespace heartemu::surrogate {
 struct EliminatedChamberBlock {
   EliminatedChamberBlock() = default;
   explicit EliminatedChamberBlock(const std::vector<ChamberWall>& walls);
+  /// n entries (each to be set).
+  explicit EliminatedChamberBlock(int n) { resize(n); }
+  void resize(int n);
+  /// Entry i from a wall.
+  void set(int i, const ChamberWall& w);
+  /// Entry i from entry j of other.
+  void copy_entry(int i, const EliminatedChamberBlock& other, int j);
   int size() const { return static_cast<int>(V_wall.size()); }
   std::vector<double> V_wall, stretch_denominator /* 1 + 3 V_cav0/V_wall */, K /* 1/(V_wall + 3 V_cav0) */;
+  /// Below this V [mL] the cavity is soft (V < V_s) or λ may be below λ_c (the general kernel).
+  std::vector<double> V_general;
   std::vector<double> C, k, C_c, k_c, lambda_c;                    ///< passive law
   std::vector<double> r0, alpha, mu0_fP, mu1_fP, a_XB, SL0;        ///< crossbridges
   std::vector<double> LA, LB, LM;                                  ///< single overlap f_SO
   std::vector<double> detach_on_lengthening;                       ///< 1: r = r0 + α|v|, 0: α max(v, 0)
 };
 
-/// Per chamber (arrays of block.size()): inputs V [mL], P [-], h_V, h_mu0, h_mu1; outputs p [mmHg],
-/// dpdV [mmHg/mL], mu0, mu1, lambda (λ_f). g = γ dt [s].
+/// Per chamber (arrays of block.size()): inputs V [mL], P [-], h_V, h_mu0, h_mu1, g = γ dt [s];
+/// outputs p [mmHg], dpdV [mmHg/mL], mu0, mu1, lambda (λ_f).
 struct EliminatedChamberArrays {
-  const double *V, *P, *h_V, *h_mu0, *h_mu1;
+  const double *V, *P, *h_V, *h_mu0, *h_mu1, *g;
   double *p, *dpdV, *mu0, *mu1, *lambda;
 };
-void evaluate_eliminated_chambers(const EliminatedChamberBlock& block, double g, const EliminatedChamberArrays& a);
+void evaluate_eliminated_chambers(const EliminatedChamberBlock& block, const EliminatedChamberArrays& a);
+/// The same for many entries (the lockstep batch: chambers × lanes): also an AVX-512 clone, which
+/// evaluate_eliminated_chambers leaves out (at 8 doubles per vector it would leave the four chambers
+/// of one query to the scalar remainder).
+void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& block, const EliminatedChamberArrays& a);
 
 /// The smooth valve law of fom/circulation/blocks.hpp (valve_resistance_and_slope) for n valves at
 /// once: R [mmHg s/mL] and dR/d(dp) from the pressure drops dp [mmHg].
 void smooth_valve_resistances(int n, const double* log_min, const double* log_max, const double* dp, double* R,
                               double* dR);
+/// The same for many valves (valves × lanes), with an AVX-512 clone.
+void smooth_valve_resistances_wide(int n, const double* log_min, const double* log_max, const double* dp, double* R,
+                                   double* dR);
 
 }  // namespace heartemu::surrogate

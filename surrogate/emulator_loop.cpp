@@ -14,7 +14,7 @@ ChamberPressureDerivative eliminated_chamber_pressure(const ChamberWall& w, doub
   const EliminatedChamberBlock block({w});
   ChamberPressureDerivative out;
   double lambda = 0.0;
-  evaluate_eliminated_chambers(block, g, {&V, &P, &h_V, &h_mu0, &h_mu1, &out.p, &out.dpdV, &out.mu0, &out.mu1, &lambda});
+  evaluate_eliminated_chambers(block, {&V, &P, &h_V, &h_mu0, &h_mu1, &g, &out.p, &out.dpdV, &out.mu0, &out.mu1, &lambda});
   return out;
 }
 
@@ -96,7 +96,7 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
   }
   block_ = EliminatedChamberBlock(ordered_walls);
   const std::size_t nc = chambers_.size(), nv = valve_branches_.size();
-  for (auto* a : {&chamber_P_, &chamber_V_, &chamber_hV_, &chamber_hmu0_, &chamber_hmu1_, &chamber_p_, &chamber_dpdV_,
+  for (auto* a : {&chamber_P_, &chamber_V_, &chamber_g_, &chamber_hV_, &chamber_hmu0_, &chamber_hmu1_, &chamber_p_, &chamber_dpdV_,
                   &chamber_mu0_, &chamber_mu1_, &chamber_lambda_}) {
     a->assign(nc, 0.0);
   }
@@ -106,16 +106,39 @@ EmulatorLoopStepper::EmulatorLoopStepper(const circulation::Network& network,
   x_.resize(n);
   F_.resize(n);
   J_.resize(n * n);
-  pivots_.resize(n);
   pressure_.resize(nodes_.size());
   dpdx_.resize(nodes_.size());
+  lu_ = LuPattern(static_cast<int>(n), jacobian_pattern());
+}
+
+std::vector<char> EmulatorLoopStepper::jacobian_pattern() const {
+  const std::size_t n = unknowns_.size();
+  std::vector<char> nz(n * n, 0);
+  auto mark = [&](int i, int j) { nz[static_cast<std::size_t>(i) * n + j] = 1; };
+  for (std::size_t i = 0; i < n; ++i) mark(static_cast<int>(i), static_cast<int>(i));
+  for (const Branch& br : branches_) {
+    const int sf = nodes_[br.from].state, st = nodes_[br.to].state;
+    if (br.state >= 0) {
+      for (int j : {sf, st, br.state}) mark(br.state, j);
+      mark(sf, br.state);
+      mark(st, br.state);
+    } else {
+      for (int i : {sf, st}) {
+        for (int j : {sf, st}) mark(i, j);
+      }
+    }
+  }
+  return nz;
 }
 
 void EmulatorLoopStepper::evaluate_chambers(const double* x, double g) {
-  for (std::size_t c = 0; c < chambers_.size(); ++c) chamber_V_[c] = x[chambers_[c].state];
-  evaluate_eliminated_chambers(block_, g,
+  for (std::size_t c = 0; c < chambers_.size(); ++c) {
+    chamber_V_[c] = x[chambers_[c].state];
+    chamber_g_[c] = g;
+  }
+  evaluate_eliminated_chambers(block_,
                                {chamber_V_.data(), chamber_P_.data(), chamber_hV_.data(), chamber_hmu0_.data(),
-                                chamber_hmu1_.data(), chamber_p_.data(), chamber_dpdV_.data(), chamber_mu0_.data(),
+                                chamber_hmu1_.data(), chamber_g_.data(), chamber_p_.data(), chamber_dpdV_.data(), chamber_mu0_.data(),
                                 chamber_mu1_.data(), chamber_lambda_.data()});
 }
 
@@ -143,7 +166,9 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
   }
   // f into F_, ∂f/∂x into J_.
   std::fill(F_.begin(), F_.end(), 0.0);
-  if (with_jacobian) std::fill(J_.begin(), J_.end(), 0.0);
+  if (with_jacobian) {  // (entries outside the pattern of the factors stay 0)
+    for (int e : lu_.entries) J_[e] = 0.0;
+  }
   for (const Branch& br : branches_) {
     const double dp = pressure_[br.from] - pressure_[br.to];
     double Rt = br.R + br.R_series, dR = 0.0;
@@ -185,9 +210,7 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
   }
   for (std::size_t i = 0; i < n; ++i) F_[i] = x[i] - h_full[unknowns_[i]] - g * F_[i];
   if (!with_jacobian) return;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) J_[i * n + j] = (i == j ? 1.0 : 0.0) - g * J_[i * n + j];
-  }
+  for (int e : lu_.entries) J_[e] = (e / static_cast<int>(n) == e % static_cast<int>(n) ? 1.0 : 0.0) - g * J_[e];
 }
 
 bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
@@ -220,9 +243,13 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
     const bool refresh = iteration == 0 || (iteration >= 2 && rate > 0.25);
     residual_and_jacobian(x_.data(), g, history_.data(), refresh);
     ++newton_iterations_;
-    if (refresh && !small_lu_factor(J_.data(), pivots_.data(), n)) break;
+    if (refresh) {
+      bool good = true;
+      lanes_lu_factor<1>(J_.data(), static_cast<int>(n), lu_, &good);
+      if (!good) break;
+    }
     for (double& f : F_) f = -f;
-    small_lu_solve(J_.data(), pivots_.data(), F_.data(), n);
+    lanes_lu_solve<1>(J_.data(), static_cast<int>(n), lu_, F_.data());
     const double update = apply_newton_update(x_.data(), F_.data(), n);
     if (!std::isfinite(update)) break;
     rate = iteration > 0 ? update / previous_update : 1.0;

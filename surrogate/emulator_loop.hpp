@@ -13,7 +13,9 @@
 ///  * Newton runs on the circulation states only (12 for the closed loop of Regazzoni 2022), with
 ///    the exact Jacobian (analytic derivatives of p_c, of the valve law and of the branch flows),
 ///    from the quadratic extrapolation 3yₙ − 3yₙ₋₁ + yₙ₋₂ (linear after a restart), factorised once
-///    per step at the predictor (again only if an iteration contracts by less than 1/4): 2.0
+///    per step at the predictor (again only if an iteration contracts by less than 1/4), without
+///    pivoting over the structural nonzeros of the factors (lane_lu.hpp; a pivot below 1e-12 of its
+///    row fails the step, which FixedStepper then takes): 2.0
 ///    iterations (2.1 with the linear predictor; at a 2.5 ms step 2.1 vs 2.9) and one 12×12 LU per step,
 ///    instead of 5.1 iterations on the 20 coupled states of FixedStepper.
 ///
@@ -29,6 +31,7 @@
 #include "fom/circulation/circulation_parameters.hpp"
 #include "fom/circulation/network.hpp"
 #include "surrogate/eliminated_chambers.hpp"
+#include "surrogate/lane_lu.hpp"
 #include "surrogate/latent_chamber.hpp"
 
 namespace heartemu::surrogate {
@@ -70,6 +73,7 @@ class EmulatorLoopStepper {
   long failed_steps() const { return failed_steps_; }
 
  private:
+  friend class EmulatorLoopBatch;  // the lockstep SIMD step of several queries (emulator_loop_batch.hpp)
   struct Chamber {
     int V = -1, mu0 = -1, mu1 = -1;  ///< indices into y
     int state = -1;                  ///< V's index into x
@@ -93,13 +97,16 @@ class EmulatorLoopStepper {
   void evaluate_chambers(const double* x, double g);
   /// F(x) = x − h − g f(x) and, with_jacobian, J = I − g ∂f/∂x at x (n×n row-major).
   void residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian);
+  /// The structural nonzeros of J (row-major n×n flags): the diagonal and what
+  /// residual_and_jacobian writes.
+  std::vector<char> jacobian_pattern() const;
   /// y_before becomes yₙ₋₁ (and yₙ₋₁ becomes yₙ₋₂ when that step had the same dt).
   void shift_history(const std::vector<double>& y_before, double dt);
   std::vector<Chamber> chambers_;  ///< in network node order
   EliminatedChamberBlock block_;   ///< their walls, in the same order
   /// Per chamber (chambers_ order): permissivity of the step, history terms, and what
   /// evaluate_eliminated_chambers returns; stretch_ at the last accepted step.
-  std::vector<double> chamber_P_, chamber_V_, chamber_hV_, chamber_hmu0_, chamber_hmu1_, chamber_p_, chamber_dpdV_,
+  std::vector<double> chamber_P_, chamber_V_, chamber_g_, chamber_hV_, chamber_hmu0_, chamber_hmu1_, chamber_p_, chamber_dpdV_,
       chamber_mu0_, chamber_mu1_, chamber_lambda_, stretch_;
   /// Per valve: log10 R_min, log10 R_max, pressure drop, resistance and slope.
   std::vector<double> valve_log_min_, valve_log_max_, valve_dp_, valve_R_, valve_dR_;
@@ -113,7 +120,7 @@ class EmulatorLoopStepper {
   bool has_previous_ = false, has_older_ = false;
   double previous_dt_ = 0.0;
   std::vector<double> previous_, older_, history_, x_, F_, J_, pressure_, dpdx_, flow_, dQdp_, dQdQ_;
-  std::vector<int> pivots_;
+  LuPattern lu_;  ///< the structure of J's factors (no pivoting; lane_lu.hpp)
   long newton_iterations_ = 0, failed_steps_ = 0;
 };
 

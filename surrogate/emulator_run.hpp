@@ -72,6 +72,8 @@ struct QueryOptions {
   bool generic_stepper = false;
 };
 
+class QueryLane;
+
 /// A loaded emulator, ready to answer queries (thread-compatible: one query at a time per object).
 class Emulator {
  public:
@@ -82,8 +84,19 @@ class Emulator {
   /// Runs the emulated case with `overrides` ("key=value"). InputError for a bad key or value,
   /// SolverError when the state stops being finite.
   QueryResult query(const std::vector<std::string>& overrides, const QueryOptions& options = {}) const;
+  /// Queries overrides[i], eight at a time in lockstep SIMD (emulator_batch.cpp: their networks and
+  /// circulation steps evaluated together; a lane that finishes takes the next query). Each result
+  /// agrees with query() to the Newton tolerance of the circulation step (1e-8 relative), not
+  /// bitwise. warm_start: a lane's next query starts from the final state of the query it finished
+  /// (as `query --samples` does), else from the case's initial state. A query whose state stops being
+  /// finite gets its message in errors[i] and an empty result; InputError (a bad key or value) is
+  /// thrown. With options.prescribed_permissivity or generic_stepper, the queries run one by one.
+  std::vector<QueryResult> query_batch(const std::vector<std::vector<std::string>>& overrides, const QueryOptions& options,
+                                       bool warm_start, std::vector<std::string>& errors) const;
 
  private:
+  /// Runs a lane alone to its end.
+  void run(QueryLane& lane) const;
   EmulatorModel model_;
   std::vector<std::unique_ptr<LatentRate>> rates_;
 };

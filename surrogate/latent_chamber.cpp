@@ -32,25 +32,50 @@ void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double
   for (double th : q.theta_normalized) *x++ = th;
 }
 
-EigenLatentRate::EigenLatentRate(const ChamberNet& net) {
+ExportedLatentRate::ExportedLatentRate(const ChamberNet& net) {
   for (const auto& L : net.layers) {
-    W_.push_back(Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(L.W.data(), L.rows, L.cols));
-    b_.push_back(Eigen::Map<const Eigen::VectorXd>(L.b.data(), L.rows));
-    h_.emplace_back(L.rows);
+    Layer l;
+    l.rows = L.rows;
+    l.cols = L.cols;
+    l.padded_rows = (L.rows + 7) / 8 * 8;
+    l.W.assign(static_cast<std::size_t>(l.padded_rows) * L.cols, 0.0);
+    l.b.assign(l.padded_rows, 0.0);
+    for (int i = 0; i < L.rows; ++i) {
+      for (int j = 0; j < L.cols; ++j) l.W[j * l.padded_rows + i] = L.W[i * L.cols + j];
+      l.b[i] = L.b[i];
+    }
+    layers_.push_back(std::move(l));
+    h_.emplace_back(layers_.back().padded_rows, 0.0);
   }
 }
 
-void EigenLatentRate::evaluate(const double* u, double* dz) const {
-  const std::size_t n = W_.size();
-  Eigen::Map<const Eigen::VectorXd> x(u, W_[0].cols());
-  h_[0].noalias() = W_[0] * x;
-  h_[0] += b_[0];
-  for (std::size_t l = 1; l < n; ++l) {
-    tanh_in_place(h_[l - 1].data(), static_cast<int>(h_[l - 1].size()));
-    h_[l].noalias() = W_[l] * h_[l - 1];
-    h_[l] += b_[l];
+void ExportedLatentRate::evaluate(const double* u, double* dz) const {
+  const double* x = u;
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    const Layer& L = layers_[l];
+    if (l > 0) tanh_in_place(h_[l - 1].data(), layers_[l - 1].padded_rows);
+    dense_layer(L.padded_rows, L.cols, L.W.data(), L.b.data(), x, h_[l].data());
+    x = h_[l].data();
   }
-  Eigen::Map<Eigen::VectorXd>(dz, h_[n - 1].size()) = h_[n - 1];
+  std::copy(h_.back().begin(), h_.back().begin() + layers_.back().rows, dz);
+}
+
+LaneLatentRate::LaneLatentRate(const ChamberNet& net) {
+  for (const auto& L : net.layers) {
+    layers_.push_back({L.rows, L.cols, L.W, L.b});
+    h_.emplace_back(static_cast<std::size_t>(L.rows) * kLanes, 0.0);
+  }
+}
+
+void LaneLatentRate::evaluate(const double* U, double* DZ) const {
+  const double* X = U;
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    const Layer& L = layers_[l];
+    if (l > 0) tanh_in_place(h_[l - 1].data(), layers_[l - 1].rows * kLanes);
+    double* Y = l + 1 == layers_.size() ? DZ : h_[l].data();
+    dense_layer_lanes(L.rows, L.cols, L.W.data(), L.b.data(), X, Y);
+    X = Y;
+  }
 }
 
 CrossbridgeMoments isometric_moments(double P, const cell::Rdq20Parameters& p) {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file latent_chamber.hpp
 /// Pointwise pieces of an emulated chamber (emulator_model.hpp): the network input u_n, the
-/// permissivity readout, the one-fibre pressure; the Eigen evaluation of N; and the chamber as a
+/// permissivity readout, the one-fibre pressure; the evaluation of N from the exported weights; and the chamber as a
 /// circulation::ChamberModel whose two internal states are the total crossbridge moments μ0, μ1 of
 /// RDQ20-MF, driven by the learned permissivity of the current step (set by the stepper of
 /// emulator_run.hpp between circulation steps) and by the live stretch rate of the cavity.
@@ -9,7 +9,6 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/Dense>
 
 #include "fom/cell/rdq20_model.hpp"
 #include "fom/circulation/network.hpp"
@@ -56,6 +55,8 @@ void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, doub
 /// The gated update of z (latent entries) over dt from the network output out (2·latent entries)
 /// (simd_math.cpp).
 void gated_update(const ChamberNet& net, const double* out, double dt, double* z);
+/// y = W x + b with W column-major (rows × cols, leading dimension rows), in SIMD (simd_math.cpp).
+void dense_layer(int rows, int cols, const double* W, const double* b, const double* x, double* y);
 /// x_i = tanh(x_i), i < n, in SIMD (simd_math.cpp).
 void tanh_in_place(double* x, int n);
 /// P̄ = z_0.
@@ -71,17 +72,47 @@ inline double normalize_input(double value, double min, double max) {
   return max > min ? 2.0 * (value - min) / (max - min) - 1.0 : 0.0;
 }
 
-/// N(u) with Eigen matrices (the exported-weights path).
-class EigenLatentRate final : public LatentRate {
+/// N(u) from the exported weights (no libtorch): column-major layers whose rows are padded to a
+/// multiple of 8 (one AVX-512 vector), evaluated by dense_layer and tanh_in_place.
+class ExportedLatentRate final : public LatentRate {
  public:
-  explicit EigenLatentRate(const ChamberNet& net);
+  explicit ExportedLatentRate(const ChamberNet& net);
   void evaluate(const double* u, double* dz) const override;
 
  private:
-  std::vector<Eigen::MatrixXd> W_;
-  std::vector<Eigen::VectorXd> b_;
-  mutable std::vector<Eigen::VectorXd> h_;
+  struct Layer {
+    int rows = 0, padded_rows = 0, cols = 0;
+    std::vector<double> W, b;  ///< column-major padded_rows × cols (padding rows 0), padded_rows
+  };
+  std::vector<Layer> layers_;
+  mutable std::vector<std::vector<double>> h_;
 };
+
+/// N for kLanes inputs at once (the lockstep batch, emulator_batch.cpp): U and DZ are [entry][lane],
+/// so every layer is a small matrix product over the lanes (dense_layer_lanes).
+class LaneLatentRate {
+ public:
+  static constexpr int kLanes = 8;
+  explicit LaneLatentRate(const ChamberNet& net);
+  /// U: input_size() × kLanes, DZ: 2·latent × kLanes.
+  void evaluate(const double* U, double* DZ) const;
+
+ private:
+  struct Layer {
+    int rows = 0, cols = 0;
+    std::vector<double> W, b;  ///< row-major rows × cols, rows
+  };
+  std::vector<Layer> layers_;
+  mutable std::vector<std::vector<double>> h_;
+};
+/// Y = W X + b for kLanes columns: W row-major rows × cols, X cols × kLanes, Y rows × kLanes
+/// ([entry][lane]), in SIMD over the lanes (simd_math.cpp).
+void dense_layer_lanes(int rows, int cols, const double* W, const double* b, const double* X, double* Y);
+
+/// The gated update of kLanes latent states at once, in two parts: from DZ (2·latent × kLanes, the
+/// lanes' network outputs) the gates A = σ(o_a) and the factors F = 1 − exp(−softplus(o_k) dt/τ)
+/// (latent × kLanes each, [entry][lane]); then each lane's z_i += F_i (A_i − z_i), as gated_update.
+void gated_update_factors_lanes(const ChamberNet& net, const double* DZ, double dt, double* A, double* F);
 
 /// The crossbridge moments of a chamber (emulator_model.hpp), pointwise.
 struct CrossbridgeMoments {

@@ -186,4 +186,47 @@ TEST_F(Cli, ShippedCasesAreValid) {
   }
 }
 
+// `query --samples` (lockstep batches of eight, two threads): one row per sample, each equal to the
+// single query at the same values (the batch agrees to the Newton tolerance; the CSV keeps all
+// digits); a bad value stops the command with status 2 and names the key.
+TEST_F(Cli, QuerySamplesRowsEqualSingleQueries) {
+  const std::string model = std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json";
+  const std::string csv = write_case("points.csv", "sample,lumped.rdq20.Koff,circulation.R_AR_SYS\na,3.6,0.55\nb,4.4,0.6\nc,4.0,0.62\n");
+  const fs::path out = dir_ / "batch";
+  const Result r = heartemu("query " + model + " --samples " + csv + " --threads 2 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out / "samples_biomarkers.csv");
+  std::string header, line;
+  std::getline(in, header);
+  const auto cells = [](const std::string& text) {
+    std::vector<std::string> v;
+    std::stringstream ss(text);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+    return v;
+  };
+  const std::vector<std::string> names = cells(header);
+  const auto column = std::find(names.begin(), names.end(), "ESV_LV") - names.begin();
+  ASSERT_LT(column, static_cast<long>(names.size())) << header;
+  const std::vector<std::pair<std::string, std::string>> sets = {{"3.6", "0.55"}, {"4.4", "0.6"}, {"4.0", "0.62"}};
+  for (const auto& [Koff, R] : sets) {
+    ASSERT_TRUE(std::getline(in, line));
+    const double batch = std::stod(cells(line).at(column));
+    const fs::path one = dir_ / ("one_" + Koff);
+    const Result q = heartemu("query " + model + " --set lumped.rdq20.Koff=" + Koff + " --set circulation.R_AR_SYS=" + R +
+                              " --out " + one.string());
+    ASSERT_EQ(q.status, 0) << q.err;
+    std::ifstream b(one / "biomarkers.json");
+    const std::string json((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+    const auto at = json.find("\"ESV_LV\"");
+    ASSERT_NE(at, std::string::npos);
+    const double single = std::stod(json.substr(json.find(':', at) + 1));
+    // (a warm-started batch lane and a cold single query reach the same limit cycle to its tolerance)
+    EXPECT_NEAR(batch, single, 1e-4 * single) << Koff;
+  }
+  const std::string bad = write_case("bad.csv", "lumped.rdq20.Koff\n4.0\n-1\n");
+  const Result e = heartemu("query " + model + " --samples " + bad + " --threads 2 --out " + (dir_ / "bad").string());
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("lumped.rdq20.Koff"), std::string::npos) << e.err;
+}
+
 }  // namespace

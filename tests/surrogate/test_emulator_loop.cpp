@@ -81,3 +81,31 @@ TEST(EmulatorLoop, ShippedModelQueryEqualsTheGenericStepper) {
     EXPECT_LT(static_cast<double>(a.newton_iterations) / a.steps, 0.6 * static_cast<double>(b.newton_iterations) / b.steps);
   }
 }
+
+// The lockstep batch (eight lanes, refilled as queries finish) gives each query the result of the
+// scalar query to the Newton tolerance: same beats, biomarkers within 1e-6 relative.
+TEST(EmulatorLoop, LockstepBatchEqualsSingleQueries) {
+  const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
+  std::vector<std::vector<std::string>> sets;
+  for (int i = 0; i < 11; ++i) {  // more queries than lanes: lanes take new queries as theirs finish
+    sets.push_back({"lumped.rdq20.Koff=" + std::to_string(3.4 + 0.14 * i),
+                    "lumped.rdq20.Kbasic=" + std::to_string(2.4 - 0.045 * i),
+                    "circulation.R_AR_SYS=" + std::to_string(0.58 + 0.012 * ((i * 7) % 11 - 5))});
+  }
+  std::vector<std::string> errors;
+  const std::vector<QueryResult> batch = e.query_batch(sets, {}, false, errors);
+  ASSERT_EQ(batch.size(), sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    ASSERT_TRUE(errors[i].empty()) << errors[i];
+    const QueryResult single = e.query(sets[i]);
+    EXPECT_EQ(batch[i].beats, single.beats) << i;
+    EXPECT_EQ(batch[i].converged, single.converged) << i;
+    EXPECT_LE(batch[i].fallback_steps, 2) << i;
+    ASSERT_EQ(batch[i].biomarkers.size(), single.biomarkers.size());
+    for (const auto& [name, value] : single.biomarkers) {
+      EXPECT_NEAR(batch[i].biomarkers.at(name), value, 1e-6 * std::max(1.0, std::abs(value))) << i << " " << name;
+    }
+    EXPECT_NEAR(static_cast<double>(batch[i].newton_iterations) / batch[i].steps,
+                static_cast<double>(single.newton_iterations) / single.steps, 0.5) << i;
+  }
+}

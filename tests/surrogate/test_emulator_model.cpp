@@ -75,6 +75,22 @@ TEST(EmulatorModel, TorchAndEigenAgreeTo1e6) {
   for (const auto& [k, v] : qe.biomarkers) EXPECT_NEAR(v, qt.biomarkers.at(k), 1e-6 * (1.0 + std::abs(v))) << k;
 }
 
+// The networks' tanh (simd_math.cpp: e/(e + 2), e = expm1(2x), in SIMD) against libm's, over the
+// range the hidden layers see and beyond: within 1e-15 relative (a few ulp), odd, saturating to ±1.
+TEST(EmulatorModel, VectorTanhWithinAFewUlpOfLibm) {
+  std::vector<double> x;
+  for (double v = -30.0; v <= 30.0; v += 1.0 / 1024.0 + 1e-7) x.push_back(v);
+  for (double v = 1e-12; v < 1.0; v *= 1.7) x.push_back(v), x.push_back(-v);
+  std::vector<double> t = x;
+  tanh_in_place(t.data(), static_cast<int>(t.size()));
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::abs(t[i] - std::tanh(x[i])) / std::abs(std::tanh(x[i])));
+  EXPECT_LT(worst, 1e-15);
+  std::vector<double> big = {40.0, -40.0, 1e300, -1e300};
+  tanh_in_place(big.data(), 4);
+  EXPECT_EQ(big, (std::vector<double>{1.0, -1.0, 1.0, -1.0}));
+}
+
 TEST(EmulatedChamber, PressureIsTheOneFibreLawOfTheFom) {
   ChamberWall w;
   w.geometry = {140.0, 90.0};

@@ -414,7 +414,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
 
 std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const ChamberTrajectories& tr, std::size_t s,
                                          int warmup, double dt) {
-  const surrogate::EigenLatentRate rate(net);
+  const surrogate::ExportedLatentRate rate(net);
   const int m = net.latent, nf = tr.features, steps = tr.steps;
   std::vector<double> z(m, 0.0), u(m + nf), out(2 * m), delta(steps, 0.0);
   for (int w = 0; w <= warmup; ++w) {

@@ -1,0 +1,277 @@
+#include "surrogate/query_lane.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "core/hemodynamic_biomarkers.hpp"
+#include "fom/circulation/circulation_parameters.hpp"
+#include "fom/lumped/lumped_driver.hpp"
+
+namespace heartemu::surrogate {
+
+QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>& overrides, const QueryOptions& options)
+    : model_(model), options_(options), wall_start_(std::chrono::steady_clock::now()) {
+  r_.overrides = overrides;
+  ec_ = emulated_case(model_, overrides);
+  r_.resolved_case_text = ec_.resolved_case_text;
+  r_.parameter_names = ec_.parameter_names;
+  r_.parameter_values = ec_.parameter_values;
+  r_.inputs = ec_.inputs;
+  r_.warnings = ec_.warnings;
+  const auto& p = ec_.setup.circulation;
+  r_.T_HB = p.T_HB;
+  dt_ = model_.dt;
+  steps_ = static_cast<int>(std::lround(p.T_HB / dt_));  // (a multiple of dt: emulated_case checks it)
+  max_beats_ = options_.max_beats > 0 ? options_.max_beats : p.max_beats;
+  const std::size_t nc = model_.chambers.size();
+  std::map<std::string, std::shared_ptr<const circulation::ChamberModel>> models;
+  for (std::size_t c = 0; c < nc; ++c) {
+    auto ch = std::make_shared<const EmulatedChamber>(model_.chambers[c].name, ec_.walls[c]);
+    chambers_.push_back(ch);
+    models[model_.chambers[c].name] = ch;
+  }
+  network_ = std::make_unique<circulation::Network>(circulation::build_network(ec_.setup.description, p, models));
+  v_index_.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) v_index_[c] = network_->state_index("V_" + model_.chambers[c].name);
+
+  // What repeats every beat, tabulated once per step: the known inputs (phase harmonics, activation
+  // features, θ̂) and the mean calcium c̄; the drive u[latent] = c̄/K_d(λ) is formed at run time.
+  u_.resize(nc);
+  table_.resize(nc);
+  calcium_.resize(nc);
+  z_.resize(nc);
+  prescribed_.assign(nc, 0);
+  permissivity_.assign(nc, 0.0);
+  lambda_.assign(nc, 1.0);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto& only = options_.prescribed_chambers;
+    prescribed_[c] = options_.prescribed_permissivity && (only.empty() || std::find(only.begin(), only.end(), c) != only.end());
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    const ChamberNet& net = model_.chambers[c];
+    const int n_in = net.input_size();
+    u_[c].assign(n_in, 0.0);
+    table_[c].assign(static_cast<std::size_t>(steps_) * n_in, 0.0);
+    calcium_[c].resize(steps_);
+    for (int n = 0; n < steps_; ++n) {
+      known_inputs(net, ec_.queries[c], n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + 1]);
+      calcium_[c][n] = mean_calcium(ec_.queries[c], n * dt_);
+    }
+    z_[c].assign(net.latent, 0.0);
+    permissivity_[c] = prescribed_[c] ? options_.prescribed_permissivity(
+                                            c, 0.0, lumped::fibre_stretch(p.initial.at("V_" + net.name), ec_.walls[c].geometry))
+                                      : permissivity_readout(z_[c].data());
+    chambers_[c]->set_permissivity(permissivity_[c]);
+  }
+  y_ = circulation::initial_state(*network_, p);  // μ at the isometric state of P(z = 0)
+  if (!options_.initial_state.empty()) {
+    std::size_t latent = 0;
+    for (const auto& zc : z_) latent += zc.size();
+    if (options_.initial_state.size() != y_.size() + latent) {
+      throw InputError("emulator: the warm-start state has the wrong size for this model and circulation");
+    }
+    std::size_t k = 0;
+    for (double& v : y_) v = options_.initial_state[k++];
+    for (auto& zc : z_) {
+      for (double& v : zc) v = options_.initial_state[k++];
+    }
+    for (std::size_t c = 0; c < nc; ++c) {
+      permissivity_[c] = permissivity_readout(z_[c].data());
+      chambers_[c]->set_permissivity(permissivity_[c]);
+    }
+  }
+  stepper_ = std::make_unique<circulation::FixedStepper>(*network_, circulation::Integrator::bdf2);
+  // 1e-8 relative: two orders below the BDF2 truncation error at 1 ms (the oracle's 0.15 %), and
+  // about one Newton iteration per step fewer than the default 1e-10.
+  stepper_->set_newton_tolerance(1e-8);
+  std::vector<std::string> names;
+  for (const auto& c : model_.chambers) names.push_back(c.name);
+  if (!options_.generic_stepper && EmulatorLoopStepper::unsupported_reason(network_->description(), names).empty()) {
+    loop_ = std::make_unique<EmulatorLoopStepper>(*network_, p, names, ec_.walls);
+    loop_->set_newton_tolerance(1e-8);
+  }
+  options_.initial_state.clear();  // (kept in y_; the copy is not needed)
+  beats_start_ = std::chrono::steady_clock::now();
+  start_ = full_state();
+  magnitude_.resize(start_.size());
+  for (std::size_t i = 0; i < start_.size(); ++i) magnitude_[i] = std::abs(start_[i]);
+  if (max_beats_ <= 0) {  // no beat to converge: only the recorded one
+    recording_ = options_.record;
+    done_ = !recording_;
+    if (recording_) record(0.0);
+  }
+}
+
+std::vector<double> QueryLane::full_state() const {
+  std::vector<double> s = y_;
+  for (const auto& zc : z_) s.insert(s.end(), zc.begin(), zc.end());
+  return s;
+}
+
+double QueryLane::stretch(std::size_t c) const {
+  return loop_stretch_ ? lambda_[c] : lumped::fibre_stretch(y_[v_index_[c]], ec_.walls[c].geometry);
+}
+
+const double* QueryLane::network_input(std::size_t c) {
+  const ChamberNet& net = model_.chambers[c];
+  const int n_in = net.input_size();
+  const double* row = &table_[c][static_cast<std::size_t>(n_) * n_in];
+  std::copy(row, row + n_in, u_[c].begin());
+  std::copy(z_[c].begin(), z_[c].end(), u_[c].begin());
+  u_[c][net.latent] = calcium_drive(net, ec_.queries[c], calcium_[c][n_], stretch(c));
+  return u_[c].data();
+}
+
+void QueryLane::apply_network_output(std::size_t c, const double* dz) {
+  if (prescribed_[c]) {  // the oracle leaves z = 0
+    permissivity_[c] = options_.prescribed_permissivity(c, step_time() + dt_, stretch(c));
+  } else {
+    gated_update(model_.chambers[c], dz, dt_, z_[c].data());
+    permissivity_[c] = permissivity_readout(z_[c].data());
+  }
+  chambers_[c]->set_permissivity(permissivity_[c]);
+  if (loop_) loop_->set_permissivity(c, permissivity_[c]);
+}
+
+void QueryLane::apply_latent_update(std::size_t c, const double* A, const double* F, int stride) {
+  double* z = z_[c].data();
+  for (std::size_t i = 0; i < z_[c].size(); ++i) z[i] += F[i * stride] * (A[i * stride] - z[i]);
+  permissivity_[c] = permissivity_readout(z);
+  chambers_[c]->set_permissivity(permissivity_[c]);
+  if (loop_) loop_->set_permissivity(c, permissivity_[c]);
+}
+
+void QueryLane::circulation_step() {
+  if (!loop_) {
+    stepper_->step(step_time(), dt_, y_);
+    return;
+  }
+  y_before_ = y_;
+  loop_stretch_ = loop_->step(dt_, y_);
+  if (loop_stretch_) {
+    for (std::size_t c = 0; c < chambers_.size(); ++c) lambda_[c] = loop_->stretch(c);
+  } else {
+    fallback_step();
+  }
+}
+
+void QueryLane::accept_batch_step(const std::vector<double>& y_before, const double* lambda) {
+  loop_->accept_external_step(y_before, dt_);
+  std::copy(lambda, lambda + chambers_.size(), lambda_.begin());
+  loop_stretch_ = true;
+}
+
+void QueryLane::fallback_step() {
+  // y unchanged: the generic stepper takes this step, the same BDF2 step (implicit Euler substeps
+  // if its Newton fails too).
+  y_before_ = y_;
+  const std::vector<double>* previous = loop_->history(dt_);
+  if (previous) {
+    stepper_->set_history(*previous, dt_);
+  } else {
+    stepper_->reset();
+  }
+  stepper_->step(step_time(), dt_, y_);
+  loop_->accept_external_step(y_before_, dt_);
+  loop_stretch_ = false;
+}
+
+void QueryLane::check_finite() const {
+  for (double v : y_) {
+    if (!std::isfinite(v)) throw SolverError("emulator: non-finite state in beat " + std::to_string(beat_ + 1));
+  }
+}
+
+void QueryLane::record(double t_rel) {
+  circulation::Network::Evaluation e;
+  const auto& d = network_->description();
+  const double t = beat_ * steps_ * dt_ + t_rel;
+  network_->evaluate(t, y_.data(), e);
+  std::vector<double> row{t_rel};
+  for (std::size_t i = 0; i < d.nodes.size(); ++i) {
+    if (d.nodes[i].kind == circulation::NodeKind::chamber) row.push_back(e.node_volume[i]);
+  }
+  row.insert(row.end(), e.node_pressure.begin(), e.node_pressure.end());
+  row.insert(row.end(), e.branch_flow.begin(), e.branch_flow.end());
+  std::vector<double> outputs(network_->model_output_names().size());
+  network_->model_outputs(t, y_.data(), outputs.data());
+  row.insert(row.end(), outputs.begin(), outputs.end());
+  rows_.push_back(std::move(row));
+}
+
+void QueryLane::finish_step() {
+  ++n_;
+  if (recording_) {
+    record(n_ * dt_);
+  } else {
+    std::size_t k = 0;
+    for (double v : y_) magnitude_[k] = std::max(magnitude_[k], std::abs(v)), ++k;
+    for (const auto& zc : z_) {
+      for (double v : zc) magnitude_[k] = std::max(magnitude_[k], std::abs(v)), ++k;
+    }
+  }
+  if (n_ == steps_) end_of_beat();
+}
+
+void QueryLane::end_of_beat() {
+  n_ = 0;
+  check_finite();
+  ++beat_;
+  if (recording_) {  // the recorded beat (t = 0 .. T_HB) is complete
+    done_ = true;
+    return;
+  }
+  const std::vector<double> now = full_state();
+  double change = 0.0;
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    change = std::max(change, std::abs(now[i] - start_[i]) / std::max(magnitude_[i], 1e-12));
+  }
+  r_.cycle_changes.push_back(change);
+  start_ = now;
+  for (std::size_t i = 0; i < start_.size(); ++i) magnitude_[i] = std::abs(start_[i]);
+  const auto& p = ec_.setup.circulation;
+  if (beat_ >= p.min_beats && change < p.cycle_tolerance) r_.converged = true;
+  if (r_.converged || beat_ >= max_beats_) {
+    if (options_.record) {  // one more beat, recorded at every step
+      recording_ = true;
+      record(0.0);
+    } else {
+      done_ = true;
+    }
+  }
+}
+
+QueryResult QueryLane::result() {
+  if (options_.record && !rows_.empty()) {
+    const auto& d = network_->description();
+    std::vector<std::string> names{"t"};
+    for (const auto& nd : d.nodes) {
+      if (nd.kind == circulation::NodeKind::chamber) names.push_back("V_" + nd.name);
+    }
+    for (const auto& nd : d.nodes) names.push_back("p_" + nd.name);
+    for (const auto& b : d.branches) names.push_back("Q_" + b.name);
+    const std::vector<std::string> output_names = network_->model_output_names();
+    names.insert(names.end(), output_names.begin(), output_names.end());
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      std::vector<double> col(rows_.size());
+      for (std::size_t k = 0; k < rows_.size(); ++k) col[k] = rows_[k][j];
+      r_.last_beat.add(names[j], std::move(col));
+    }
+    r_.biomarkers = hemodynamic_biomarkers(r_.last_beat);
+  }
+  r_.beats = beat_;
+  r_.final_state = full_state();
+  r_.steps = static_cast<long>(beat_) * steps_;
+  r_.rhs_evaluations = stepper_->rhs_evaluations();
+  r_.newton_iterations = stepper_->newton_iterations() + (loop_ ? loop_->newton_iterations() : 0);
+  r_.dedicated_stepper = loop_ != nullptr;
+  r_.fallback_steps = loop_ ? loop_->failed_steps() : 0;
+  r_.implicit_euler_substeps = stepper_->substeps();
+  const auto end = std::chrono::steady_clock::now();
+  r_.wall_seconds = std::chrono::duration<double>(end - wall_start_).count();
+  r_.seconds_per_beat = std::chrono::duration<double>(end - beats_start_).count() / std::max(1, r_.beats);
+  return std::move(r_);
+}
+
+}  // namespace heartemu::surrogate

@@ -1,0 +1,96 @@
+#pragma once
+/// @file query_lane.hpp
+/// One emulator query in flight (emulator_run.hpp describes the scheme): the emulated case, its
+/// circulation network and steppers, the per-step tables, the state, and the beat bookkeeping, as
+/// a machine that advances one step at a time. Emulator::query drives one lane alone;
+/// query_batch (emulator_batch.hpp) drives several in lockstep, evaluating their networks and
+/// their circulation steps together in SIMD and calling back into the lane for the rest. Internal
+/// to heartemu_surrogate.
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fom/circulation/network.hpp"
+#include "fom/circulation/time_integration.hpp"
+#include "surrogate/emulator_loop.hpp"
+#include "surrogate/emulator_run.hpp"
+#include "surrogate/emulator_setup.hpp"
+#include "surrogate/latent_chamber.hpp"
+
+namespace heartemu::surrogate {
+
+class QueryLane {
+ public:
+  /// Resolves the case (InputError for a bad override) and sets up the first step.
+  QueryLane(const EmulatorModel& model, const std::vector<std::string>& overrides, const QueryOptions& options);
+  QueryLane(const QueryLane&) = delete;
+  QueryLane& operator=(const QueryLane&) = delete;
+
+  std::size_t chambers() const { return chambers_.size(); }
+  /// Whether chamber c's latent state advances by its network (false: the prescribed permissivity).
+  bool uses_network(std::size_t c) const { return !prescribed_[c]; }
+  /// The network input u of chamber c at the current step (z, the calcium drive, the known inputs).
+  const double* network_input(std::size_t c);
+  /// Advances z of chamber c by the network output dz (ignored for a prescribed chamber) and sets
+  /// the permissivity of the coming circulation step.
+  void apply_network_output(std::size_t c, const double* dz);
+  /// The same with the gate and factor of every latent entry given (gated_update_factors_lanes:
+  /// z_i += F[i stride] (A[i stride] − z_i)); not for a prescribed chamber.
+  void apply_latent_update(std::size_t c, const double* A, const double* F, int stride);
+  /// The circulation step (dedicated loop stepper, FixedStepper where it does not apply or fails).
+  void circulation_step();
+  /// Bookkeeping after the circulation step: magnitudes, the recorded beat, the end of a beat and
+  /// the limit-cycle test. SolverError when the state stops being finite.
+  void finish_step();
+  bool done() const { return done_; }
+  /// The result, once done().
+  QueryResult result();
+
+  // For the lockstep batch (emulator_batch.cpp).
+  double dt() const { return dt_; }
+  /// The dedicated loop stepper (null when the network does not qualify).
+  EmulatorLoopStepper* loop() { return loop_.get(); }
+  std::vector<double>& state() { return y_; }
+  /// The batch took the circulation step: y_before is the state before it, lambda the chambers'
+  /// fibre stretches at the new volumes (constructor order).
+  void accept_batch_step(const std::vector<double>& y_before, const double* lambda);
+  /// The batch's Newton failed for this lane: FixedStepper takes the step (y unchanged so far).
+  void fallback_step();
+  /// The permissivity of chamber c for the coming step.
+  double permissivity(std::size_t c) const { return permissivity_[c]; }
+
+ private:
+  double step_time() const { return (beat_ * steps_ + n_) * dt_; }
+  double stretch(std::size_t c) const;
+  std::vector<double> full_state() const;
+  void record(double t_rel);
+  void end_of_beat();
+  void check_finite() const;
+
+  const EmulatorModel& model_;
+  QueryOptions options_;
+  QueryResult r_;
+  EmulatedCase ec_;
+  double dt_ = 0.0;
+  int steps_ = 0, max_beats_ = 0;
+  std::vector<std::shared_ptr<const EmulatedChamber>> chambers_;
+  std::unique_ptr<circulation::Network> network_;
+  std::vector<int> v_index_;
+  /// Per chamber: the network input, the tabulated known inputs (steps × input size), the mean
+  /// calcium per step, z, and whether P̄ is prescribed (the oracle) instead of the network's.
+  std::vector<std::vector<double>> u_, table_, calcium_, z_;
+  std::vector<char> prescribed_;
+  std::vector<double> permissivity_, lambda_;
+  std::vector<double> y_, y_before_, start_, magnitude_;
+  std::unique_ptr<circulation::FixedStepper> stepper_;
+  std::unique_ptr<EmulatorLoopStepper> loop_;
+  bool loop_stretch_ = false;  ///< lambda_ holds the stretches of y (the last step was the loop's)
+  int beat_ = 0, n_ = 0;
+  bool recording_ = false, done_ = false;
+  std::vector<std::vector<double>> rows_;
+  std::chrono::steady_clock::time_point wall_start_, beats_start_;
+};
+
+}  // namespace heartemu::surrogate
