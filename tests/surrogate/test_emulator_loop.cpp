@@ -83,7 +83,8 @@ TEST(EmulatorLoop, ShippedModelQueryEqualsTheGenericStepper) {
 }
 
 // The lockstep batch (eight lanes, refilled as queries finish) gives each query the result of the
-// scalar query to the Newton tolerance: same beats, biomarkers within 1e-6 relative.
+// scalar query to the Newton tolerance: same beats, biomarkers within 1e-6 relative; a query of
+// another network layout among them runs alone.
 TEST(EmulatorLoop, LockstepBatchEqualsSingleQueries) {
   const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
   std::vector<std::vector<std::string>> sets;
@@ -92,6 +93,8 @@ TEST(EmulatorLoop, LockstepBatchEqualsSingleQueries) {
                     "lumped.rdq20.Kbasic=" + std::to_string(2.4 - 0.045 * i),
                     "circulation.R_AR_SYS=" + std::to_string(0.58 + 0.012 * ((i * 7) % 11 - 5))});
   }
+  // An aortic-valve inertance makes Q_AV a state: another layout, so this query runs alone.
+  sets.insert(sets.begin() + 3, {"circulation.AV.L=0.0001"});
   std::vector<std::string> errors;
   const std::vector<QueryResult> batch = e.query_batch(sets, {}, false, errors);
   ASSERT_EQ(batch.size(), sets.size());
@@ -100,7 +103,7 @@ TEST(EmulatorLoop, LockstepBatchEqualsSingleQueries) {
     const QueryResult single = e.query(sets[i]);
     EXPECT_EQ(batch[i].beats, single.beats) << i;
     EXPECT_EQ(batch[i].converged, single.converged) << i;
-    EXPECT_LE(batch[i].fallback_steps, 2) << i;
+    EXPECT_LE(batch[i].fallback_steps, single.fallback_steps + 2) << i;
     ASSERT_EQ(batch[i].biomarkers.size(), single.biomarkers.size());
     for (const auto& [name, value] : single.biomarkers) {
       EXPECT_NEAR(batch[i].biomarkers.at(name), value, 1e-6 * std::max(1.0, std::abs(value))) << i << " " << name;
