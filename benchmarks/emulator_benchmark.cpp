@@ -132,6 +132,7 @@ void BM_emulator_lockstep(benchmark::State& state) {
   const double s = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
   state.counters["beats_per_second"] = beats / s;
   state.counters["beats_per_query"] = static_cast<double>(beats) / (100.0 * state.iterations());
+  if (fom_ms() > 0.0) state.counters["speedup_vs_fom"] = fom_ms() * 1e-3 * beats / s;
   state.SetItemsProcessed(beats);
 }
 

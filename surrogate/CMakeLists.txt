@@ -9,9 +9,9 @@ target_link_libraries(heartemu_surrogate PRIVATE heartemu::torch)
 # eliminated_chambers.cpp).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(simd_math.cpp eliminated_chambers.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math;-fopenmp-simd")
-  # The lockstep batch step (emulator_loop_batch.cpp): its loops over lanes are `omp simd`; IEEE
-  # semantics kept (it tests its updates for NaN).
-  set_source_files_properties(emulator_loop_batch.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
+  # The loop steps (emulator_loop.cpp, emulator_loop_batch.cpp; lane_lu.hpp): their loops over lanes
+  # are `omp simd`; IEEE semantics kept (they test their updates for NaN).
+  set_source_files_properties(emulator_loop.cpp emulator_loop_batch.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
 endif()
 
 # heartemu_train: `heartemu train` (training/train/): datasets -> trajectories -> libtorch fit.

@@ -73,7 +73,8 @@ void EliminatedChamberBlock::set(int i, const ChamberWall& w) {
 namespace {
 /// kGeneral false: every V ≥ V_s (no soft cavity) and above the volume of the compressive branch,
 /// so two of the five transcendental functions drop out (the common case; same values).
-template <bool kGeneral>
+/// kPressure false: the moments and λ only (p, dpdV untouched).
+template <bool kGeneral, bool kPressure>
 HEARTEMU_INLINE void eliminated_chambers(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a) {
   constexpr double Vs = lumped::kSoftCavityVolume;
   const int n = b.size();
@@ -113,40 +114,42 @@ HEARTEMU_INLINE void eliminated_chambers(const EliminatedChamberBlock& b, const 
     const double dmu0 = -mu0 * g * dr / D;
     const double mu1 = (g * (P * b.mu1_fP[i] - v * mu0) + a.h_mu1[i]) / D;
     const double dmu1 = (-g * (dv * mu0 + v * dmu0) - mu1 * g * dr) / D;
-    // Single-overlap function f_SO(SL) of RDQ20 and its slope (fom/cell/rdq20_model.cpp).
-    const double SL = b.SL0[i] * lambda;
-    const double LA = b.LA[i], LB = b.LB[i], LM = b.LM[i];
-    const double h = 0.5 * (LM - LB);
-    // f is continuous and piecewise linear: rising (LA, LM], rising at half the slope to 1 at
-    // 2LA − LB, 1 up to 2LA + LB, falling to 0 at 2LA + LM; hence the min/max form (no branches).
-    const double rise = std::fmin((SL - LA) / h, (SL + LM - 2.0 * LA) / (2.0 * h));
-    const double f = std::fmax(0.0, std::fmin(std::fmin(rise, 1.0), (LM + 2.0 * LA - SL) / (2.0 * h)));
-    // Its slope with the intervals closed on the left, as rdq20_single_overlap_derivative.
-    const bool steep = (SL >= LA) & (SL < LM);
-    const bool gentle = (SL >= LM) & (SL < 2.0 * LA - LB);
-    const bool falling = (SL >= 2.0 * LA + LB) & (SL < 2.0 * LA + LM);
-    const double df_dSL = steep ? 1.0 / h : gentle ? 0.5 / h : falling ? -0.5 / h : 0.0;
-    const double Ta = b.a_XB[i] * mu1 * f;
-    const double dTa = b.a_XB[i] * (dmu1 * f + mu1 * df_dSL * b.SL0[i] * dl);
-    // Passive fibre stress (exponential law and compressive branch, one_fibre.hpp).
-    const double e = std::expm1(b.k[i] * (lambda - 1.0));
-    double sigma = b.C[i] * e;
-    double dsigma = b.C[i] * b.k[i] * (e + 1.0);
-    if constexpr (kGeneral) {
-      const double u = b.k_c[i] * (b.lambda_c[i] - lambda);
-      const double eu = std::expm1(u);
-      const bool compressed = lambda < b.lambda_c[i];
-      const double C_c = b.C_c[i], k_c = b.k_c[i];  // (loaded outside the selects: SIMD)
-      sigma -= compressed ? C_c * (eu - u) : 0.0;
-      dsigma += compressed ? C_c * k_c * eu : 0.0;
+    if constexpr (kPressure) {
+      // Single-overlap function f_SO(SL) of RDQ20 and its slope (fom/cell/rdq20_model.cpp).
+      const double SL = b.SL0[i] * lambda;
+      const double LA = b.LA[i], LB = b.LB[i], LM = b.LM[i];
+      const double h = 0.5 * (LM - LB);
+      // f is continuous and piecewise linear: rising (LA, LM], rising at half the slope to 1 at
+      // 2LA − LB, 1 up to 2LA + LB, falling to 0 at 2LA + LM; hence the min/max form (no branches).
+      const double rise = std::fmin((SL - LA) / h, (SL + LM - 2.0 * LA) / (2.0 * h));
+      const double f = std::fmax(0.0, std::fmin(std::fmin(rise, 1.0), (LM + 2.0 * LA - SL) / (2.0 * h)));
+      // Its slope with the intervals closed on the left, as rdq20_single_overlap_derivative.
+      const bool steep = (SL >= LA) & (SL < LM);
+      const bool gentle = (SL >= LM) & (SL < 2.0 * LA - LB);
+      const bool falling = (SL >= 2.0 * LA + LB) & (SL < 2.0 * LA + LM);
+      const double df_dSL = steep ? 1.0 / h : gentle ? 0.5 / h : falling ? -0.5 / h : 0.0;
+      const double Ta = b.a_XB[i] * mu1 * f;
+      const double dTa = b.a_XB[i] * (dmu1 * f + mu1 * df_dSL * b.SL0[i] * dl);
+      // Passive fibre stress (exponential law and compressive branch, one_fibre.hpp).
+      const double e = std::expm1(b.k[i] * (lambda - 1.0));
+      double sigma = b.C[i] * e;
+      double dsigma = b.C[i] * b.k[i] * (e + 1.0);
+      if constexpr (kGeneral) {
+        const double u = b.k_c[i] * (b.lambda_c[i] - lambda);
+        const double eu = std::expm1(u);
+        const bool compressed = lambda < b.lambda_c[i];
+        const double C_c = b.C_c[i], k_c = b.k_c[i];  // (loaded outside the selects: SIMD)
+        sigma -= compressed ? C_c * (eu - u) : 0.0;
+        dsigma += compressed ? C_c * k_c * eu : 0.0;
+      }
+      // Cavity pressure p = σ ln(1 + V_wall/v_e)/3.
+      const double total = sigma + Ta;
+      const double dtotal = dsigma * dl + dTa;
+      const double G = std::log1p(Vw / ve) / 3.0;
+      const double dG = -Vw * s / (3.0 * ve * (ve + Vw));
+      a.p[i] = lumped::kMmHgPerKPa * total * G;
+      a.dpdV[i] = lumped::kMmHgPerKPa * (dtotal * G + total * dG);
     }
-    // Cavity pressure p = σ ln(1 + V_wall/v_e)/3.
-    const double total = sigma + Ta;
-    const double dtotal = dsigma * dl + dTa;
-    const double G = std::log1p(Vw / ve) / 3.0;
-    const double dG = -Vw * s / (3.0 * ve * (ve + Vw));
-    a.p[i] = lumped::kMmHgPerKPa * total * G;
-    a.dpdV[i] = lumped::kMmHgPerKPa * (dtotal * G + total * dG);
     a.mu0[i] = mu0;
     a.mu1[i] = mu1;
     a.lambda[i] = lambda;
@@ -161,22 +164,24 @@ HEARTEMU_INLINE bool needs_general(const EliminatedChamberBlock& b, const double
   return any;
 }
 
-}  // namespace
-
-HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a) {
-  if (needs_general(b, a.V)) {
-    eliminated_chambers<true>(b, a);
-  } else {
-    eliminated_chambers<false>(b, a);
-  }
+HEARTEMU_INLINE void dispatch(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a, bool pressure) {
+  const bool general = needs_general(b, a.V);
+  if (general && pressure) eliminated_chambers<true, true>(b, a);
+  if (!general && pressure) eliminated_chambers<false, true>(b, a);
+  if (general && !pressure) eliminated_chambers<true, false>(b, a);
+  if (!general && !pressure) eliminated_chambers<false, false>(b, a);
 }
 
-HEARTEMU_WIDE_CLONES void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a) {
-  if (needs_general(b, a.V)) {
-    eliminated_chambers<true>(b, a);
-  } else {
-    eliminated_chambers<false>(b, a);
-  }
+}  // namespace
+
+HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a,
+                                                       bool pressure) {
+  dispatch(b, a, pressure);
+}
+
+HEARTEMU_WIDE_CLONES void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& b,
+                                                            const EliminatedChamberArrays& a, bool pressure) {
+  dispatch(b, a, pressure);
 }
 
 namespace {

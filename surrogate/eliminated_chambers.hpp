@@ -45,11 +45,14 @@ struct EliminatedChamberArrays {
   const double *V, *P, *h_V, *h_mu0, *h_mu1, *g;
   double *p, *dpdV, *mu0, *mu1, *lambda;
 };
-void evaluate_eliminated_chambers(const EliminatedChamberBlock& block, const EliminatedChamberArrays& a);
+/// pressure = false: the moments and λ only (the state at a converged step), p and dpdV untouched.
+void evaluate_eliminated_chambers(const EliminatedChamberBlock& block, const EliminatedChamberArrays& a,
+                                  bool pressure = true);
 /// The same for many entries (the lockstep batch: chambers × lanes): also an AVX-512 clone, which
 /// evaluate_eliminated_chambers leaves out (at 8 doubles per vector it would leave the four chambers
 /// of one query to the scalar remainder).
-void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& block, const EliminatedChamberArrays& a);
+void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& block, const EliminatedChamberArrays& a,
+                                       bool pressure = true);
 
 /// The smooth valve law of fom/circulation/blocks.hpp (valve_resistance_and_slope) for n valves at
 /// once: R [mmHg s/mL] and dR/d(dp) from the pressure drops dp [mmHg].

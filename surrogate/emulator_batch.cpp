@@ -54,7 +54,14 @@ std::vector<QueryResult> Emulator::query_batch(const std::vector<std::vector<std
       QueryOptions o = options;
       if (warm_start && !warm[l].empty()) o.initial_state = warm[l];
       try {
-        auto lane = std::make_unique<QueryLane>(model_, overrides[i], o);
+        std::unique_ptr<QueryLane> lane;
+        try {
+          lane = std::make_unique<QueryLane>(model_, overrides[i], o);
+        } catch (const InputError&) {
+          if (o.initial_state.empty()) throw;
+          o.initial_state.clear();  // (another circulation layout: the warm state does not fit) cold
+          lane = std::make_unique<QueryLane>(model_, overrides[i], o);
+        }
         if (!lane->done() && lane->loop()) {
           if (!batch) batch = std::make_unique<EmulatorLoopBatch>(*lane->loop());
           if (batch->compatible(*lane->loop())) {
@@ -85,11 +92,8 @@ std::vector<QueryResult> Emulator::query_batch(const std::vector<std::vector<std
     // 1. The latent states of every lane, one chamber network at a time.
     for (std::size_t c = 0; c < nc; ++c) {
       const ChamberNet& net = model_.chambers[c];
-      const int n_in = net.input_size();
       for (int l = 0; l < L; ++l) {
-        if (!lanes[l]) continue;
-        const double* u = lanes[l]->network_input(c);
-        for (int j = 0; j < n_in; ++j) U[j * L + l] = u[j];
+        if (lanes[l]) lanes[l]->network_input(c, &U[l], L);
       }
       networks[c].evaluate(U.data(), DZ.data());
       gated_update_factors_lanes(net, DZ.data(), model_.dt, A.data(), F.data());

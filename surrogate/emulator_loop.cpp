@@ -6,6 +6,7 @@
 
 #include "core/small_lu.hpp"
 #include "surrogate/eliminated_chambers.hpp"
+#include "surrogate/lane_lu.hpp"
 
 namespace heartemu::surrogate {
 
@@ -131,7 +132,7 @@ std::vector<char> EmulatorLoopStepper::jacobian_pattern() const {
   return nz;
 }
 
-void EmulatorLoopStepper::evaluate_chambers(const double* x, double g) {
+void EmulatorLoopStepper::evaluate_chambers(const double* x, double g, bool pressure) {
   for (std::size_t c = 0; c < chambers_.size(); ++c) {
     chamber_V_[c] = x[chambers_[c].state];
     chamber_g_[c] = g;
@@ -139,7 +140,8 @@ void EmulatorLoopStepper::evaluate_chambers(const double* x, double g) {
   evaluate_eliminated_chambers(block_,
                                {chamber_V_.data(), chamber_P_.data(), chamber_hV_.data(), chamber_hmu0_.data(),
                                 chamber_hmu1_.data(), chamber_g_.data(), chamber_p_.data(), chamber_dpdV_.data(), chamber_mu0_.data(),
-                                chamber_mu1_.data(), chamber_lambda_.data()});
+                                chamber_mu1_.data(), chamber_lambda_.data()},
+                               pressure);
 }
 
 void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian) {
@@ -262,7 +264,7 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
   }
   shift_history(y, dt);
   for (std::size_t k = 0; k < n; ++k) y[unknowns_[k]] = x_[k];
-  evaluate_chambers(x_.data(), g);  // the moments at the new volumes
+  evaluate_chambers(x_.data(), g, false);  // the moments at the new volumes
   for (std::size_t c = 0; c < chambers_.size(); ++c) {
     y[chambers_[c].mu0] = chamber_mu0_[c];
     y[chambers_[c].mu1] = chamber_mu1_[c];

@@ -31,7 +31,7 @@
 #include "fom/circulation/circulation_parameters.hpp"
 #include "fom/circulation/network.hpp"
 #include "surrogate/eliminated_chambers.hpp"
-#include "surrogate/lane_lu.hpp"
+#include "surrogate/lu_pattern.hpp"
 #include "surrogate/latent_chamber.hpp"
 
 namespace heartemu::surrogate {
@@ -92,9 +92,9 @@ class EmulatorLoopStepper {
     circulation::ValveLogResistances valve{circulation::ValveParameters{}};
     int valve_slot = -1;  ///< into the valve arrays (valves only)
   };
-  /// The chambers' pressures and slopes at the volumes in x (into pressure_, dpdx_), and their
-  /// moments and stretches (into the chamber arrays).
-  void evaluate_chambers(const double* x, double g);
+  /// The chambers' pressures and slopes at the volumes in x (into the chamber arrays; only with
+  /// `pressure`), and their moments and stretches.
+  void evaluate_chambers(const double* x, double g, bool pressure = true);
   /// F(x) = x − h − g f(x) and, with_jacobian, J = I − g ∂f/∂x at x (n×n row-major).
   void residual_and_jacobian(const double* x, double g, const double* h_full, bool with_jacobian);
   /// The structural nonzeros of J (row-major n×n flags): the diagonal and what

@@ -82,7 +82,7 @@ void EmulatorLoopBatch::load(int lane, const EmulatorLoopStepper& s) {
   for (std::size_t c = 0; c < nc; ++c) walls_.copy_entry(static_cast<int>(c) * L + lane, s.block_, static_cast<int>(c));
 }
 
-HEARTEMU_INLINE void EmulatorLoopBatch::evaluate_chambers() {
+HEARTEMU_INLINE void EmulatorLoopBatch::evaluate_chambers(bool pressure) {
   const auto& chambers = prototype_.chambers_;
   for (std::size_t c = 0; c < chambers.size(); ++c) {
     const double* x = &x_[static_cast<std::size_t>(chambers[c].state) * L];
@@ -92,13 +92,14 @@ HEARTEMU_INLINE void EmulatorLoopBatch::evaluate_chambers() {
   evaluate_eliminated_chambers_wide(walls_, {chamber_V_.data(), chamber_P_.data(), chamber_hV_.data(),
                                              chamber_hmu0_.data(),
                                         chamber_hmu1_.data(), chamber_g_.data(), chamber_p_.data(), chamber_dpdV_.data(),
-                                        chamber_mu0_.data(), chamber_mu1_.data(), chamber_lambda_.data()});
+                                        chamber_mu0_.data(), chamber_mu1_.data(), chamber_lambda_.data()},
+                                   pressure);
 }
 
 HEARTEMU_INLINE void EmulatorLoopBatch::residual_and_jacobian(bool with_jacobian) {
   const auto& P = prototype_;
   const int n = n_;
-  evaluate_chambers();
+  evaluate_chambers(true);
   for (std::size_t i = 0; i < P.nodes_.size(); ++i) {
     const auto& node = P.nodes_[i];
     double* p = &pressure_[i * L];
@@ -267,22 +268,23 @@ HEARTEMU_LANE_CLONES void EmulatorLoopBatch::step(double dt, EmulatorLoopStepper
     }
     for (int k = 0; k < n * L; ++k) F_[k] = -F_[k];
     lanes_lu_solve<L>(J_.data(), n, lu_, F_.data());
+    double moving[L], not_finite[L];  // (as doubles: the lane loops vectorize)
 #pragma omp simd
-    for (int l = 0; l < L; ++l) update[l] = 0.0;
+    for (int l = 0; l < L; ++l) update[l] = 0.0, not_finite[l] = 0.0, moving[l] = running[l] ? 1.0 : 0.0;
     for (int k = 0; k < n; ++k) {
       double* x = &x_[k * L];
       const double* d = &F_[k * L];
 #pragma omp simd
       for (int l = 0; l < L; ++l) {
         const double xn = x[l] + d[l];
-        const double u = magnitude(d[l]) / max_of(magnitude(xn), 1.0);
-        update[l] = xn - xn == 0.0 ? max_of(u, update[l]) : NAN;  // (max_of(u, NaN) keeps a NaN)
-        x[l] = running[l] ? xn : x[l];
+        update[l] = max_of(update[l], magnitude(d[l]) / max_of(magnitude(xn), 1.0));
+        not_finite[l] = xn - xn == 0.0 ? not_finite[l] : 1.0;
+        x[l] = moving[l] != 0.0 ? xn : x[l];
       }
     }
     for (int l = 0; l < L; ++l) {
       if (!running[l]) continue;
-      if (!std::isfinite(update[l])) {
+      if (not_finite[l] != 0.0 || !std::isfinite(update[l])) {
         running[l] = false;  // failed
         continue;
       }
@@ -298,7 +300,7 @@ HEARTEMU_LANE_CLONES void EmulatorLoopBatch::step(double dt, EmulatorLoopStepper
     if (active[l] && !ok[l]) ++s[l]->failed_steps_;
   }
   // Scatter: the new circulation states and the moments at the new volumes.
-  evaluate_chambers();
+  evaluate_chambers(false);
   for (int l = 0; l < L; ++l) {
     if (!ok[l]) continue;
     std::vector<double>& yl = *y[l];

@@ -18,7 +18,7 @@
 
 #include "surrogate/eliminated_chambers.hpp"
 #include "surrogate/emulator_loop.hpp"
-#include "surrogate/lane_lu.hpp"
+#include "surrogate/lu_pattern.hpp"
 
 namespace heartemu::surrogate {
 
@@ -45,7 +45,7 @@ class EmulatorLoopBatch {
   static constexpr int L = kLanes;
   /// pressure_, dpdx_ of the nodes and F_ (and J_) at x_ (as EmulatorLoopStepper::residual_and_jacobian).
   void residual_and_jacobian(bool with_jacobian);
-  void evaluate_chambers();
+  void evaluate_chambers(bool pressure);
   const EmulatorLoopStepper prototype_;  ///< the layout (nodes_, branches_, chambers_, unknowns_), a copy
   int n_ = 0;                             ///< circulation unknowns
   LuPattern lu_;

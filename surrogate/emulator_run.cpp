@@ -44,11 +44,17 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
 }
 
 void Emulator::run(QueryLane& lane) const {
-  std::vector<std::vector<double>> dz(model_.chambers.size());
-  for (std::size_t c = 0; c < dz.size(); ++c) dz[c].assign(2 * model_.chambers[c].latent, 0.0);
+  std::vector<std::vector<double>> u(model_.chambers.size()), dz(model_.chambers.size());
+  for (std::size_t c = 0; c < dz.size(); ++c) {
+    u[c].assign(model_.chambers[c].input_size(), 0.0);
+    dz[c].assign(2 * model_.chambers[c].latent, 0.0);
+  }
   while (!lane.done()) {
     for (std::size_t c = 0; c < dz.size(); ++c) {
-      if (lane.uses_network(c)) rates_[c]->evaluate(lane.network_input(c), dz[c].data());
+      if (lane.uses_network(c)) {
+        lane.network_input(c, u[c].data());
+        rates_[c]->evaluate(u[c].data(), dz[c].data());
+      }
       lane.apply_network_output(c, dz[c].data());
     }
     lane.circulation_step();

@@ -37,7 +37,6 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
 
   // What repeats every beat, tabulated once per step: the known inputs (phase harmonics, activation
   // features, θ̂) and the mean calcium c̄; the drive u[latent] = c̄/K_d(λ) is formed at run time.
-  u_.resize(nc);
   table_.resize(nc);
   calcium_.resize(nc);
   z_.resize(nc);
@@ -51,7 +50,6 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
   for (std::size_t c = 0; c < nc; ++c) {
     const ChamberNet& net = model_.chambers[c];
     const int n_in = net.input_size();
-    u_[c].assign(n_in, 0.0);
     table_[c].assign(static_cast<std::size_t>(steps_) * n_in, 0.0);
     calcium_[c].resize(steps_);
     for (int n = 0; n < steps_; ++n) {
@@ -113,14 +111,13 @@ double QueryLane::stretch(std::size_t c) const {
   return loop_stretch_ ? lambda_[c] : lumped::fibre_stretch(y_[v_index_[c]], ec_.walls[c].geometry);
 }
 
-const double* QueryLane::network_input(std::size_t c) {
+void QueryLane::network_input(std::size_t c, double* u, int stride) const {
   const ChamberNet& net = model_.chambers[c];
-  const int n_in = net.input_size();
+  const int n_in = net.input_size(), m = net.latent;
   const double* row = &table_[c][static_cast<std::size_t>(n_) * n_in];
-  std::copy(row, row + n_in, u_[c].begin());
-  std::copy(z_[c].begin(), z_[c].end(), u_[c].begin());
-  u_[c][net.latent] = calcium_drive(net, ec_.queries[c], calcium_[c][n_], stretch(c));
-  return u_[c].data();
+  for (int j = 0; j < m; ++j) u[j * stride] = z_[c][j];
+  u[m * stride] = calcium_drive(net, ec_.queries[c], calcium_[c][n_], stretch(c));
+  for (int j = m + 1; j < n_in; ++j) u[j * stride] = row[j];
 }
 
 void QueryLane::apply_network_output(std::size_t c, const double* dz) {

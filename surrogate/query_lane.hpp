@@ -31,8 +31,9 @@ class QueryLane {
   std::size_t chambers() const { return chambers_.size(); }
   /// Whether chamber c's latent state advances by its network (false: the prescribed permissivity).
   bool uses_network(std::size_t c) const { return !prescribed_[c]; }
-  /// The network input u of chamber c at the current step (z, the calcium drive, the known inputs).
-  const double* network_input(std::size_t c);
+  /// Writes the network input u of chamber c at the current step (z, the calcium drive, the known
+  /// inputs) to u[j stride], j < input size.
+  void network_input(std::size_t c, double* u, int stride = 1) const;
   /// Advances z of chamber c by the network output dz (ignored for a prescribed chamber) and sets
   /// the permissivity of the coming circulation step.
   void apply_network_output(std::size_t c, const double* dz);
@@ -78,9 +79,9 @@ class QueryLane {
   std::vector<std::shared_ptr<const EmulatedChamber>> chambers_;
   std::unique_ptr<circulation::Network> network_;
   std::vector<int> v_index_;
-  /// Per chamber: the network input, the tabulated known inputs (steps × input size), the mean
-  /// calcium per step, z, and whether P̄ is prescribed (the oracle) instead of the network's.
-  std::vector<std::vector<double>> u_, table_, calcium_, z_;
+  /// Per chamber: the tabulated known inputs (steps × input size), the mean calcium per step, z,
+  /// and whether P̄ is prescribed (the oracle) instead of the network's.
+  std::vector<std::vector<double>> table_, calcium_, z_;
   std::vector<char> prescribed_;
   std::vector<double> permissivity_, lambda_;
   std::vector<double> y_, y_before_, start_, magnitude_;

@@ -98,6 +98,13 @@ TEST(EmulatorLoop, LockstepBatchEqualsSingleQueries) {
   std::vector<std::string> errors;
   const std::vector<QueryResult> batch = e.query_batch(sets, {}, false, errors);
   ASSERT_EQ(batch.size(), sets.size());
+  // Warm-started lanes (as `query --samples`): the query of the other layout starts cold.
+  std::vector<std::string> warm_errors;
+  const std::vector<QueryResult> warm = e.query_batch(sets, {}, true, warm_errors);
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    EXPECT_TRUE(warm_errors[i].empty()) << warm_errors[i];
+    EXPECT_TRUE(warm[i].converged) << i;
+  }
   for (std::size_t i = 0; i < sets.size(); ++i) {
     ASSERT_TRUE(errors[i].empty()) << errors[i];
     const QueryResult single = e.query(sets[i]);
