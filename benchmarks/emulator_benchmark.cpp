@@ -1,9 +1,9 @@
 // emulator_benchmark: the cost of ONE heartbeat of the shipped emulator models/lumped_emulator.json
-// (latent neural ODE chambers, live 0D circulation, dt 1 ms) against the lumped FOM it emulates
+// (latent neural ODE chambers, live 0D circulation, the model's step: 2.5 ms) against the lumped FOM it emulates
 // (cases/lumped/rdq20_E.toml, fixed-step partitioned scheme, 154 states), both from their own
 // limit cycle and both in this process, on one core:
 //   BM_lumped_fom       one FOM beat (the baseline)
-//   BM_emulator_beat    emulator beats (Eigen path, 10 per query); counters: ratio to the FOM, real-time factor
+//   BM_emulator_beat    emulator beats (exported-weights path, 10 per query); counters: ratio to the FOM, real-time factor
 //   BM_emulator_torch   the same with the libtorch evaluation of the networks
 //   BM_emulator_batch   100 queries at Latin-hypercube points of the training box, each to its limit
 //                       cycle from the previous one (as `query --samples` did before the lockstep batch); items = heartbeats
@@ -95,7 +95,9 @@ std::vector<std::vector<std::string>> batch_points() {
   return sets;
 }
 
-void BM_emulator_batch(benchmark::State& state) {
+/// The 100 queries of batch_points, each to its limit cycle from the previous one's state: one after
+/// the other (query), or eight at a time in lockstep (query_batch, warm-started per lane).
+void batch(benchmark::State& state, bool lockstep) {
   const hs::Emulator e(model());
   const auto sets = batch_points();
   long beats = 0;
@@ -103,6 +105,11 @@ void BM_emulator_batch(benchmark::State& state) {
   for (auto _ : state) {
     hs::QueryOptions o;
     o.record = false;
+    if (lockstep) {
+      std::vector<std::string> errors;
+      for (const auto& r : e.query_batch(sets, o, true, errors)) beats += r.beats;
+      continue;
+    }
     for (const auto& ov : sets) {
       const hs::QueryResult r = e.query(ov, o);
       o.initial_state = r.final_state;
@@ -112,29 +119,14 @@ void BM_emulator_batch(benchmark::State& state) {
   const double s = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
   state.counters["beats_per_second"] = beats / s;
   state.counters["beats_per_query"] = static_cast<double>(beats) / (sets.size() * state.iterations());
-  state.SetItemsProcessed(beats);
-}
-
-}  // namespace
-
-/// The same 100 queries in lockstep, eight lanes at a time (Emulator::query_batch, warm-started per lane).
-void BM_emulator_lockstep(benchmark::State& state) {
-  const hs::Emulator e(model());
-  const auto sets = batch_points();
-  long beats = 0;
-  const auto t0 = std::clock();
-  for (auto _ : state) {
-    hs::QueryOptions o;
-    o.record = false;
-    std::vector<std::string> errors;
-    for (const auto& r : e.query_batch(sets, o, true, errors)) beats += r.beats;
-  }
-  const double s = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
-  state.counters["beats_per_second"] = beats / s;
-  state.counters["beats_per_query"] = static_cast<double>(beats) / (100.0 * state.iterations());
   if (fom_ms() > 0.0) state.counters["speedup_vs_fom"] = fom_ms() * 1e-3 * beats / s;
   state.SetItemsProcessed(beats);
 }
+
+void BM_emulator_batch(benchmark::State& state) { batch(state, false); }
+void BM_emulator_lockstep(benchmark::State& state) { batch(state, true); }
+
+}  // namespace
 
 BENCHMARK(BM_lumped_fom)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_emulator_beat)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
