@@ -151,7 +151,9 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     const int threads = std::max(1, std::min<int>(o.threads, static_cast<int>(rows.size())));
     const auto t0 = std::chrono::steady_clock::now();
     // Each thread takes an interleaved share of the samples and runs it in lockstep batches of
-    // eight (Emulator::query_batch), each lane warm-started from the query it finished.
+    // eight (Emulator::query_batch). Every query starts from the case's initial state, so a row does
+    // not depend on the other rows or on --threads (a warm start from the previous query saved 7 % of
+    // the beats but moved a row by up to the limit-cycle tolerance's reach, 0.2 mL of EDV_LA).
     auto work = [&](int tid) {
       const surrogate::Emulator emulator(model, backend);
       std::vector<std::size_t> share;
@@ -163,7 +165,7 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
         sets.push_back(std::move(ov));
       }
       std::vector<std::string> share_errors;
-      std::vector<surrogate::QueryResult> share_results = emulator.query_batch(sets, {}, true, share_errors);
+      std::vector<surrogate::QueryResult> share_results = emulator.query_batch(sets, {}, false, share_errors);
       for (std::size_t k = 0; k < share.size(); ++k) {
         results[share[k]] = std::move(share_results[k]);
         errors[share[k]] = std::move(share_errors[k]);

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -65,19 +66,31 @@ SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpe
   for (const auto& p : spec.parameters) r.parameters.push_back(p.key);
   const auto pts = saltelli_points(n, d);
   std::map<std::string, std::vector<double>> values;
-  QueryOptions opts;
-  for (std::size_t j = 0; j < pts.size(); ++j) {
+  std::vector<std::vector<std::string>> sets;
+  for (const auto& pt : pts) {
     std::vector<std::string> o = spec.fixed;
     for (std::size_t i = 0; i < d; ++i) {
       const auto& p = spec.parameters[i];
-      const double v = p.log ? std::exp(std::log(p.min) + pts[j][i] * (std::log(p.max) - std::log(p.min)))
-                             : p.min + pts[j][i] * (p.max - p.min);
+      const double v = p.log ? std::exp(std::log(p.min) + pt[i] * (std::log(p.max) - std::log(p.min)))
+                             : p.min + pt[i] * (p.max - p.min);
       o.push_back(p.key + "=" + format_number_exact(v));
     }
-    const QueryResult q = emulator.query(o, opts);
-    opts.initial_state = q.final_state;
-    for (const auto& [k, v] : q.biomarkers) values[k].push_back(v);
-    if ((j + 1) % 100 == 0) progress << "sensitivity: " << j + 1 << "/" << pts.size() << " queries\n" << std::flush;
+    sets.push_back(std::move(o));
+  }
+  // In lockstep batches (Emulator::query_batch), 400 queries per progress line. Each query starts from
+  // the case's initial state, so an index does not depend on the order of the queries (warm starts
+  // saved 7 % of the beats but moved low-variance biomarkers by up to 7 % of their spread).
+  constexpr std::size_t kChunk = 400;
+  for (std::size_t begin = 0; begin < sets.size(); begin += kChunk) {
+    const std::size_t end = std::min(sets.size(), begin + kChunk);
+    const std::vector<std::vector<std::string>> chunk(sets.begin() + begin, sets.begin() + end);
+    std::vector<std::string> errors;
+    const std::vector<QueryResult> results = emulator.query_batch(chunk, {}, false, errors);
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      if (!errors[k].empty()) throw SolverError("sensitivity: query " + std::to_string(begin + k + 1) + ": " + errors[k]);
+      for (const auto& [name, v] : results[k].biomarkers) values[name].push_back(v);
+    }
+    progress << "sensitivity: " << end << "/" << sets.size() << " queries\n" << std::flush;
   }
   r.queries = static_cast<int>(pts.size());
   for (const auto& [k, v] : values) {

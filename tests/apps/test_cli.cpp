@@ -187,8 +187,8 @@ TEST_F(Cli, ShippedCasesAreValid) {
 }
 
 // `query --samples` (lockstep batches of eight, two threads): one row per sample, each equal to the
-// single query at the same values (the batch agrees to the Newton tolerance; the CSV keeps all
-// digits); a bad value stops the command with status 2 and names the key.
+// single query at the same values to 1e-6 (the batch agrees to the Newton tolerance; the CSV keeps
+// all digits); a bad value stops the command with status 2 and names the key.
 TEST_F(Cli, QuerySamplesRowsEqualSingleQueries) {
   const std::string model = std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json";
   const std::string csv = write_case("points.csv", "sample,lumped.rdq20.Koff,circulation.R_AR_SYS\na,3.6,0.55\nb,4.4,0.6\nc,4.0,0.62\n");
@@ -220,8 +220,8 @@ TEST_F(Cli, QuerySamplesRowsEqualSingleQueries) {
     const auto at = json.find("\"ESV_LV\"");
     ASSERT_NE(at, std::string::npos);
     const double single = std::stod(json.substr(json.find(':', at) + 1));
-    // (a warm-started batch lane and a cold single query reach the same limit cycle to its tolerance)
-    EXPECT_NEAR(batch, single, 1e-4 * single) << Koff;
+    // (both start from the case's initial state: equal to the Newton tolerance of the loop step)
+    EXPECT_NEAR(batch, single, 1e-6 * single) << Koff;
   }
   const std::string bad = write_case("bad.csv", "lumped.rdq20.Koff\n4.0\n-1\n");
   const Result e = heartemu("query " + model + " --samples " + bad + " --threads 2 --out " + (dir_ / "bad").string());
