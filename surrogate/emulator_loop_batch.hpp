@@ -6,12 +6,11 @@
 /// The queries share the layout of their networks (the same unknowns, nodes, branches and valve
 /// law) and differ in every value (walls, R, C, L, valve resistances, history, permissivity, dt
 /// history). Per lane the equations, the predictor, the stopping rule and the tolerance are those
-/// of the scalar stepper; what differs:
-///   * the 12×12 LU has no pivoting and runs over the structural nonzeros of its factors (a lane whose pivot falls below 1e-12 of its row fails the step:
-///     the caller takes it with FixedStepper, as for a scalar Newton failure);
-///   * the Jacobian is refreshed for all lanes when one active lane needs it (its contraction rate is
-///     above 1/4), and the iterations run until every lane converged or failed; a converged lane is
-///     left alone.
+/// of the scalar stepper, and so is the LU (no pivoting, over the structural nonzeros of the factors,
+/// lane_lu.hpp; a lane whose pivot falls below 1e-12 of its row fails the step: the caller takes it
+/// with FixedStepper, as for a scalar Newton failure). What differs: the Jacobian is refreshed for
+/// all lanes when one active lane needs it (its contraction rate is above 1/4), and the iterations
+/// run until every lane converged or failed; a converged lane is left alone.
 /// So a lane's solution agrees with the scalar stepper's to the Newton tolerance (1e-8), not bitwise.
 
 #include <vector>
@@ -48,7 +47,7 @@ class EmulatorLoopBatch {
   void evaluate_chambers(bool pressure);
   const EmulatorLoopStepper prototype_;  ///< the layout (nodes_, branches_, chambers_, unknowns_), a copy
   int n_ = 0;                             ///< circulation unknowns
-  LuPattern lu_;
+  LuPattern lu_;                          ///< of J (EmulatorLoopStepper::jacobian_pattern)
   // Values per lane, [entity * L + lane].
   EliminatedChamberBlock walls_;          ///< entry c * L + lane, c in the stepper's chambers_ order
   std::vector<double> inverse_C_;         ///< per node: 1/C (compliance), 1 (chamber)
