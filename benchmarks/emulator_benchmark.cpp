@@ -95,8 +95,9 @@ std::vector<std::vector<std::string>> batch_points() {
   return sets;
 }
 
-/// The 100 queries of batch_points, each to its limit cycle from the previous one's state: one after
-/// the other (query), or eight at a time in lockstep (query_batch, warm-started per lane).
+/// The 100 queries of batch_points, each to its limit cycle: one after the other (query, each from the
+/// previous one's state), or eight at a time in lockstep (query_batch, each from the case's initial
+/// state, as `query --samples` runs them).
 void batch(benchmark::State& state, bool lockstep) {
   const hs::Emulator e(model());
   const auto sets = batch_points();
@@ -107,7 +108,7 @@ void batch(benchmark::State& state, bool lockstep) {
     o.record = false;
     if (lockstep) {
       std::vector<std::string> errors;
-      for (const auto& r : e.query_batch(sets, o, true, errors)) beats += r.beats;
+      for (const auto& r : e.query_batch(sets, o, false, errors)) beats += r.beats;
       continue;
     }
     for (const auto& ov : sets) {
