@@ -6,19 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
-// AVX2 (4 doubles) where the CPU has it: one vector for the four chambers and the four valves of a
-// closed loop (an AVX-512 clone would vectorize by 8 and leave n = 4 to its scalar remainder).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define HEARTEMU_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-#define HEARTEMU_WIDE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#define HEARTEMU_INLINE inline __attribute__((always_inline))
-#else
-#define HEARTEMU_SIMD_CLONES
-#define HEARTEMU_WIDE_CLONES
-#define HEARTEMU_INLINE inline
-#endif
+// One query's four chambers and four valves: HEARTEMU_CLONES_AVX2 (one AVX2 vector each); the
+// lockstep batch's chambers × lanes: the _wide entry points, HEARTEMU_CLONES_WIDE (simd_clones.hpp).
+#include "surrogate/simd_clones.hpp"
 
 namespace heartemu::surrogate {
 
@@ -27,21 +18,24 @@ EliminatedChamberBlock::EliminatedChamberBlock(const std::vector<ChamberWall>& w
   for (std::size_t i = 0; i < walls.size(); ++i) set(static_cast<int>(i), walls[i]);
 }
 
+namespace {
+/// Every per-entry array of the block, once.
+constexpr std::vector<double> EliminatedChamberBlock::* kEntryArrays[] = {
+    &EliminatedChamberBlock::V_wall, &EliminatedChamberBlock::stretch_denominator, &EliminatedChamberBlock::K,
+    &EliminatedChamberBlock::V_general, &EliminatedChamberBlock::C, &EliminatedChamberBlock::k,
+    &EliminatedChamberBlock::C_c, &EliminatedChamberBlock::k_c, &EliminatedChamberBlock::lambda_c,
+    &EliminatedChamberBlock::r0, &EliminatedChamberBlock::alpha, &EliminatedChamberBlock::mu0_fP,
+    &EliminatedChamberBlock::mu1_fP, &EliminatedChamberBlock::a_XB, &EliminatedChamberBlock::SL0,
+    &EliminatedChamberBlock::LA, &EliminatedChamberBlock::LB, &EliminatedChamberBlock::LM,
+    &EliminatedChamberBlock::detach_on_lengthening};
+}  // namespace
+
 void EliminatedChamberBlock::resize(int n) {
-  for (auto* v : {&V_wall, &stretch_denominator, &K, &V_general, &C, &k, &C_c, &k_c, &lambda_c, &r0, &alpha, &mu0_fP, &mu1_fP, &a_XB,
-                  &SL0, &LA, &LB, &LM, &detach_on_lengthening}) {
-    v->assign(static_cast<std::size_t>(n), 0.0);
-  }
+  for (auto array : kEntryArrays) (this->*array).assign(static_cast<std::size_t>(n), 0.0);
 }
 
 void EliminatedChamberBlock::copy_entry(int i, const EliminatedChamberBlock& o, int j) {
-  for (auto [to, from] : {std::pair{&V_wall, &o.V_wall}, {&stretch_denominator, &o.stretch_denominator}, {&K, &o.K},
-                          {&V_general, &o.V_general}, {&C, &o.C},
-                          {&k, &o.k}, {&C_c, &o.C_c}, {&k_c, &o.k_c}, {&lambda_c, &o.lambda_c}, {&r0, &o.r0},
-                          {&alpha, &o.alpha}, {&mu0_fP, &o.mu0_fP}, {&mu1_fP, &o.mu1_fP}, {&a_XB, &o.a_XB}, {&SL0, &o.SL0},
-                          {&LA, &o.LA}, {&LB, &o.LB}, {&LM, &o.LM}, {&detach_on_lengthening, &o.detach_on_lengthening}}) {
-    (*to)[i] = (*from)[j];
-  }
+  for (auto array : kEntryArrays) (this->*array)[i] = (o.*array)[j];
 }
 
 void EliminatedChamberBlock::set(int i, const ChamberWall& w) {
@@ -174,12 +168,12 @@ HEARTEMU_INLINE void dispatch(const EliminatedChamberBlock& b, const EliminatedC
 
 }  // namespace
 
-HEARTEMU_SIMD_CLONES void evaluate_eliminated_chambers(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a,
+HEARTEMU_CLONES_AVX2 void evaluate_eliminated_chambers(const EliminatedChamberBlock& b, const EliminatedChamberArrays& a,
                                                        bool pressure) {
   dispatch(b, a, pressure);
 }
 
-HEARTEMU_WIDE_CLONES void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& b,
+HEARTEMU_CLONES_WIDE void evaluate_eliminated_chambers_wide(const EliminatedChamberBlock& b,
                                                             const EliminatedChamberArrays& a, bool pressure) {
   dispatch(b, a, pressure);
 }
@@ -200,12 +194,12 @@ HEARTEMU_INLINE void smooth_valves(int n, const double* log_min, const double* l
 }
 }  // namespace
 
-HEARTEMU_SIMD_CLONES void smooth_valve_resistances(int n, const double* log_min, const double* log_max,
+HEARTEMU_CLONES_AVX2 void smooth_valve_resistances(int n, const double* log_min, const double* log_max,
                                                    const double* dp, double* R, double* dR) {
   smooth_valves(n, log_min, log_max, dp, R, dR);
 }
 
-HEARTEMU_WIDE_CLONES void smooth_valve_resistances_wide(int n, const double* log_min, const double* log_max,
+HEARTEMU_CLONES_WIDE void smooth_valve_resistances_wide(int n, const double* log_min, const double* log_max,
                                                         const double* dp, double* R, double* dR) {
   smooth_valves(n, log_min, log_max, dp, R, dR);
 }

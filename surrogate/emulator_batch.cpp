@@ -81,7 +81,6 @@ std::vector<QueryResult> Emulator::query_batch(const std::vector<std::vector<std
   for (int l = 0; l < L; ++l) fill(l);
 
   std::vector<double> U(widest * L, 0.0), DZ(widest * L, 0.0), A(widest * L), F(widest * L), lambda(nc * L);
-  std::vector<double> y_before[L];
   EmulatorLoopStepper* steppers[L];
   std::vector<double>* states[L];
   bool active[L], ok[L];
@@ -106,7 +105,7 @@ std::vector<QueryResult> Emulator::query_batch(const std::vector<std::vector<std
       active[l] = lanes[l] != nullptr;
       steppers[l] = active[l] ? lanes[l]->loop() : nullptr;
       states[l] = active[l] ? &lanes[l]->state() : nullptr;
-      if (active[l]) y_before[l] = lanes[l]->state();
+      if (active[l]) lanes[l]->save_state();
     }
     batch->step(model_.dt, steppers, states, active, ok, lambda.data());
     // 3. Each lane's bookkeeping; a finished lane takes the next query.
@@ -114,7 +113,7 @@ std::vector<QueryResult> Emulator::query_batch(const std::vector<std::vector<std
       if (!lanes[l]) continue;
       try {
         if (ok[l]) {
-          lanes[l]->accept_batch_step(y_before[l], &lambda[l * nc]);
+          lanes[l]->accept_batch_step(&lambda[l * nc]);
         } else {
           lanes[l]->fallback_step();
         }

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "surrogate/lane_lu.hpp"
+#include "surrogate/simd_clones.hpp"
 
-// One clone per vector width (HEARTEMU_LANE_CLONES, lane_lu.hpp): every loop over lanes is one
+// One clone per vector width (HEARTEMU_CLONES_WIDE, simd_clones.hpp): every loop over lanes is one
 // AVX-512 vector (two AVX2 ones); the helpers are inlined into each clone.
 
 namespace heartemu::surrogate {
@@ -218,7 +218,7 @@ HEARTEMU_INLINE void EmulatorLoopBatch::residual_and_jacobian(bool with_jacobian
   }
 }
 
-HEARTEMU_LANE_CLONES void EmulatorLoopBatch::step(double dt, EmulatorLoopStepper* const* s, std::vector<double>* const* y,
+HEARTEMU_CLONES_WIDE void EmulatorLoopBatch::step(double dt, EmulatorLoopStepper* const* s, std::vector<double>* const* y,
                                                   const bool* active, bool* ok, double* lambda) {
   const auto& P = prototype_;
   const int n = n_;

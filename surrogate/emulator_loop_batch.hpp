@@ -30,11 +30,10 @@ class EmulatorLoopBatch {
   bool compatible(const EmulatorLoopStepper& s) const;
   /// Lane l takes the values of s (walls, resistances, compliances, inertances, valves).
   void load(int lane, const EmulatorLoopStepper& s);
-  std::size_t chambers() const { return prototype_.chambers_.size(); }
   /// One step over dt of every lane with active[l]: s[l] is the lane's scalar stepper (its history,
   /// permissivities and counters are read; its iteration and failure counters updated), y[l] its
   /// full network state. On return ok[l] says whether the lane converged: then y[l] holds the new
-  /// state (circulation and moments) and lambda[l * chambers() + c] the fibre stretch of chamber c
+  /// state (circulation and moments) and lambda[l * nc + c] (nc chambers) the fibre stretch of chamber c
   /// (constructor order of the scalar stepper); else y[l] is unchanged. s[l]'s history is not
   /// shifted: the caller does it (EmulatorLoopStepper::accept_external_step).
   void step(double dt, EmulatorLoopStepper* const* s, std::vector<double>* const* y, const bool* active, bool* ok,

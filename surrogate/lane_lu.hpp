@@ -11,14 +11,7 @@
 #include <cstddef>
 
 #include "surrogate/lu_pattern.hpp"
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define HEARTEMU_LANE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#define HEARTEMU_INLINE inline __attribute__((always_inline))
-#else
-#define HEARTEMU_LANE_CLONES
-#define HEARTEMU_INLINE inline
-#endif
+#include "surrogate/simd_clones.hpp"
 
 namespace heartemu::surrogate {
 

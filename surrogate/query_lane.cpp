@@ -57,10 +57,9 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
       calcium_[c][n] = mean_calcium(ec_.queries[c], n * dt_);
     }
     z_[c].assign(net.latent, 0.0);
-    permissivity_[c] = prescribed_[c] ? options_.prescribed_permissivity(
-                                            c, 0.0, lumped::fibre_stretch(p.initial.at("V_" + net.name), ec_.walls[c].geometry))
-                                      : permissivity_readout(z_[c].data());
-    chambers_[c]->set_permissivity(permissivity_[c]);
+    set_permissivity(c, prescribed_[c] ? options_.prescribed_permissivity(
+                                             c, 0.0, lumped::fibre_stretch(p.initial.at("V_" + net.name), ec_.walls[c].geometry))
+                                       : permissivity_readout(z_[c].data()));
   }
   y_ = circulation::initial_state(*network_, p);  // μ at the isometric state of P(z = 0)
   if (!options_.initial_state.empty()) {
@@ -74,10 +73,7 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
     for (auto& zc : z_) {
       for (double& v : zc) v = options_.initial_state[k++];
     }
-    for (std::size_t c = 0; c < nc; ++c) {
-      permissivity_[c] = permissivity_readout(z_[c].data());
-      chambers_[c]->set_permissivity(permissivity_[c]);
-    }
+    for (std::size_t c = 0; c < nc; ++c) set_permissivity(c, permissivity_readout(z_[c].data()));
   }
   stepper_ = std::make_unique<circulation::FixedStepper>(*network_, circulation::Integrator::bdf2);
   // 1e-8 relative: two orders below the BDF2 truncation error at 1 ms (the oracle's 0.15 %), and
@@ -90,6 +86,7 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
     loop_->set_newton_tolerance(1e-8);
   }
   options_.initial_state.clear();  // (kept in y_; the copy is not needed)
+  outputs_.resize(network_->model_output_names().size());
   beats_start_ = std::chrono::steady_clock::now();
   start_ = full_state();
   magnitude_.resize(start_.size());
@@ -120,23 +117,25 @@ void QueryLane::network_input(std::size_t c, double* u, int stride) const {
   for (int j = m + 1; j < n_in; ++j) u[j * stride] = row[j];
 }
 
+void QueryLane::set_permissivity(std::size_t c, double P) {
+  permissivity_[c] = P;
+  chambers_[c]->set_permissivity(P);
+  if (loop_) loop_->set_permissivity(c, P);
+}
+
 void QueryLane::apply_network_output(std::size_t c, const double* dz) {
   if (prescribed_[c]) {  // the oracle leaves z = 0
-    permissivity_[c] = options_.prescribed_permissivity(c, step_time() + dt_, stretch(c));
-  } else {
-    gated_update(model_.chambers[c], dz, dt_, z_[c].data());
-    permissivity_[c] = permissivity_readout(z_[c].data());
+    set_permissivity(c, options_.prescribed_permissivity(c, step_time() + dt_, stretch(c)));
+    return;
   }
-  chambers_[c]->set_permissivity(permissivity_[c]);
-  if (loop_) loop_->set_permissivity(c, permissivity_[c]);
+  gated_update(model_.chambers[c], dz, dt_, z_[c].data());
+  set_permissivity(c, permissivity_readout(z_[c].data()));
 }
 
 void QueryLane::apply_latent_update(std::size_t c, const double* A, const double* F, int stride) {
   double* z = z_[c].data();
   for (std::size_t i = 0; i < z_[c].size(); ++i) z[i] += F[i * stride] * (A[i * stride] - z[i]);
-  permissivity_[c] = permissivity_readout(z);
-  chambers_[c]->set_permissivity(permissivity_[c]);
-  if (loop_) loop_->set_permissivity(c, permissivity_[c]);
+  set_permissivity(c, permissivity_readout(z));
 }
 
 void QueryLane::circulation_step() {
@@ -144,7 +143,7 @@ void QueryLane::circulation_step() {
     stepper_->step(step_time(), dt_, y_);
     return;
   }
-  y_before_ = y_;
+  save_state();
   loop_stretch_ = loop_->step(dt_, y_);
   if (loop_stretch_) {
     for (std::size_t c = 0; c < chambers_.size(); ++c) lambda_[c] = loop_->stretch(c);
@@ -153,16 +152,15 @@ void QueryLane::circulation_step() {
   }
 }
 
-void QueryLane::accept_batch_step(const std::vector<double>& y_before, const double* lambda) {
-  loop_->accept_external_step(y_before, dt_);
+void QueryLane::accept_batch_step(const double* lambda) {
+  loop_->accept_external_step(y_before_, dt_);
   std::copy(lambda, lambda + chambers_.size(), lambda_.begin());
   loop_stretch_ = true;
 }
 
 void QueryLane::fallback_step() {
-  // y unchanged: the generic stepper takes this step, the same BDF2 step (implicit Euler substeps
-  // if its Newton fails too).
-  y_before_ = y_;
+  // y unchanged (= y_before_): the generic stepper takes this step, the same BDF2 step (implicit
+  // Euler substeps if its Newton fails too).
   const std::vector<double>* previous = loop_->history(dt_);
   if (previous) {
     stepper_->set_history(*previous, dt_);
@@ -181,19 +179,18 @@ void QueryLane::check_finite() const {
 }
 
 void QueryLane::record(double t_rel) {
-  circulation::Network::Evaluation e;
   const auto& d = network_->description();
   const double t = beat_ * steps_ * dt_ + t_rel;
-  network_->evaluate(t, y_.data(), e);
+  const circulation::Network::Evaluation& e = evaluation_;
+  network_->evaluate(t, y_.data(), evaluation_);
   std::vector<double> row{t_rel};
   for (std::size_t i = 0; i < d.nodes.size(); ++i) {
     if (d.nodes[i].kind == circulation::NodeKind::chamber) row.push_back(e.node_volume[i]);
   }
   row.insert(row.end(), e.node_pressure.begin(), e.node_pressure.end());
   row.insert(row.end(), e.branch_flow.begin(), e.branch_flow.end());
-  std::vector<double> outputs(network_->model_output_names().size());
-  network_->model_outputs(t, y_.data(), outputs.data());
-  row.insert(row.end(), outputs.begin(), outputs.end());
+  network_->model_outputs(t, y_.data(), outputs_.data());
+  row.insert(row.end(), outputs_.begin(), outputs_.end());
   rows_.push_back(std::move(row));
 }
 

@@ -28,7 +28,6 @@ class QueryLane {
   QueryLane(const QueryLane&) = delete;
   QueryLane& operator=(const QueryLane&) = delete;
 
-  std::size_t chambers() const { return chambers_.size(); }
   /// Whether chamber c's latent state advances by its network (false: the prescribed permissivity).
   bool uses_network(std::size_t c) const { return !prescribed_[c]; }
   /// Writes the network input u of chamber c at the current step (z, the calcium drive, the known
@@ -49,22 +48,23 @@ class QueryLane {
   /// The result, once done().
   QueryResult result();
 
-  // For the lockstep batch (emulator_batch.cpp).
-  double dt() const { return dt_; }
+  // For the lockstep batch (emulator_batch.cpp), around its step of this lane's state():
   /// The dedicated loop stepper (null when the network does not qualify).
   EmulatorLoopStepper* loop() { return loop_.get(); }
   std::vector<double>& state() { return y_; }
-  /// The batch took the circulation step: y_before is the state before it, lambda the chambers'
-  /// fibre stretches at the new volumes (constructor order).
-  void accept_batch_step(const std::vector<double>& y_before, const double* lambda);
-  /// The batch's Newton failed for this lane: FixedStepper takes the step (y unchanged so far).
+  /// Keeps the state before the batch's step (for the stepper's history).
+  void save_state() { y_before_ = y_; }
+  /// The batch took the step; lambda: the chambers' fibre stretches at the new volumes
+  /// (constructor order).
+  void accept_batch_step(const double* lambda);
+  /// The batch's Newton failed for this lane (y unchanged since save_state): FixedStepper takes the step.
   void fallback_step();
-  /// The permissivity of chamber c for the coming step.
-  double permissivity(std::size_t c) const { return permissivity_[c]; }
 
  private:
   double step_time() const { return (beat_ * steps_ + n_) * dt_; }
   double stretch(std::size_t c) const;
+  /// P̄ of chamber c for the coming step, into the chamber model and the loop stepper.
+  void set_permissivity(std::size_t c, double P);
   std::vector<double> full_state() const;
   void record(double t_rel);
   void end_of_beat();
@@ -90,7 +90,9 @@ class QueryLane {
   bool loop_stretch_ = false;  ///< lambda_ holds the stretches of y (the last step was the loop's)
   int beat_ = 0, n_ = 0;
   bool recording_ = false, done_ = false;
-  std::vector<std::vector<double>> rows_;
+  std::vector<std::vector<double>> rows_;  ///< the recorded beat
+  circulation::Network::Evaluation evaluation_;
+  std::vector<double> outputs_;              ///< the chamber models' outputs at a recorded step
   std::chrono::steady_clock::time_point wall_start_, beats_start_;
 };
 

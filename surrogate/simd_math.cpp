@@ -9,15 +9,11 @@
 
 // AVX-512 (8 doubles per vector) or AVX2 (4) where the CPU has it, SSE2 otherwise (resolved at load
 // time; AVX-512 measured 3 % faster per beat than AVX2 on the EPYC dev machine, biomarkers identical).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define HEARTEMU_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define HEARTEMU_SIMD_CLONES
-#endif
+#include "surrogate/simd_clones.hpp"
 
 namespace heartemu::surrogate {
 
-HEARTEMU_SIMD_CLONES void tanh_in_place(double* x, int n) {
+HEARTEMU_CLONES_WIDE void tanh_in_place(double* x, int n) {
   // tanh x = e/(e + 2), e = expm1(2x): a few ulp, and libmvec's vector expm1 is ~2.5x faster than
   // its vector tanh (measured in the lockstep batch). |x| ≤ 20 (tanh = ±1 to double precision beyond).
 #pragma omp simd
@@ -27,7 +23,7 @@ HEARTEMU_SIMD_CLONES void tanh_in_place(double* x, int n) {
   }
 }
 
-HEARTEMU_SIMD_CLONES void dense_layer(int rows, int cols, const double* W, const double* b, const double* x, double* y) {
+HEARTEMU_CLONES_WIDE void dense_layer(int rows, int cols, const double* W, const double* b, const double* x, double* y) {
 #pragma omp simd
   for (int i = 0; i < rows; ++i) y[i] = b[i];
   for (int j = 0; j < cols; ++j) {
@@ -38,67 +34,65 @@ HEARTEMU_SIMD_CLONES void dense_layer(int rows, int cols, const double* W, const
   }
 }
 
-HEARTEMU_SIMD_CLONES void dense_layer_lanes(int rows, int cols, const double* W, const double* b, const double* X,
-                                          double* Y) {
+namespace {
+
+/// Rows i .. i + R − 1 of Y = W X + b over the lanes: R independent accumulation chains (one chain
+/// is bound by the FMA latency).
+template <int R>
+HEARTEMU_INLINE void dense_rows_lanes(int i, int cols, const double* W, const double* b, const double* X, double* Y) {
   constexpr int L = LaneLatentRate::kLanes;
-  constexpr int R = 4;  // rows per pass: four independent accumulation chains (one chain is FMA-latency bound)
-  int i = 0;
-  for (; i + R <= rows; i += R) {
-    double acc[R][L];
+  double acc[R][L];
+  for (int r = 0; r < R; ++r) {
+#pragma omp simd
+    for (int l = 0; l < L; ++l) acc[r][l] = b[i + r];
+  }
+  for (int j = 0; j < cols; ++j) {
     for (int r = 0; r < R; ++r) {
+      const double w = W[static_cast<std::ptrdiff_t>(i + r) * cols + j];
 #pragma omp simd
-      for (int l = 0; l < L; ++l) acc[r][l] = b[i + r];
-    }
-    for (int j = 0; j < cols; ++j) {
-      for (int r = 0; r < R; ++r) {
-        const double w = W[static_cast<std::ptrdiff_t>(i + r) * cols + j];
-#pragma omp simd
-        for (int l = 0; l < L; ++l) acc[r][l] += w * X[j * L + l];
-      }
-    }
-    for (int r = 0; r < R; ++r) {
-#pragma omp simd
-      for (int l = 0; l < L; ++l) Y[(i + r) * L + l] = acc[r][l];
+      for (int l = 0; l < L; ++l) acc[r][l] += w * X[j * L + l];
     }
   }
-  for (; i < rows; ++i) {
-    double acc[L];
+  for (int r = 0; r < R; ++r) {
 #pragma omp simd
-    for (int l = 0; l < L; ++l) acc[l] = b[i];
-    for (int j = 0; j < cols; ++j) {
-      const double w = W[static_cast<std::ptrdiff_t>(i) * cols + j];
-#pragma omp simd
-      for (int l = 0; l < L; ++l) acc[l] += w * X[j * L + l];
-    }
-#pragma omp simd
-    for (int l = 0; l < L; ++l) Y[i * L + l] = acc[l];
+    for (int l = 0; l < L; ++l) Y[(i + r) * L + l] = acc[r][l];
   }
 }
 
-HEARTEMU_SIMD_CLONES void gated_update(const ChamberNet& net, const double* out, double dt, double* z) {
+/// The gate σ(o_a) and the factor 1 − exp(−softplus(o_k) dt/τ) of the gated update.
+HEARTEMU_INLINE void gate_and_factor(double o_a, double o_k, double dt_over_tau, double& gate, double& factor) {
+  gate = 1.0 / (1.0 + std::exp(-o_a));
+  const double softplus = o_k > 30.0 ? o_k : std::log1p(std::exp(o_k));
+  factor = -std::expm1(-softplus * dt_over_tau);
+}
+
+}  // namespace
+
+HEARTEMU_CLONES_WIDE void dense_layer_lanes(int rows, int cols, const double* W, const double* b, const double* X,
+                                          double* Y) {
+  int i = 0;
+  for (; i + 4 <= rows; i += 4) dense_rows_lanes<4>(i, cols, W, b, X, Y);
+  for (; i < rows; ++i) dense_rows_lanes<1>(i, cols, W, b, X, Y);
+}
+
+HEARTEMU_CLONES_WIDE void gated_update(const ChamberNet& net, const double* out, double dt, double* z) {
   const int m = net.latent;
-  const double inv_tau = 1.0 / net.time_scale;
+  const double dt_over_tau = dt / net.time_scale;
 #pragma omp simd
   for (int i = 0; i < m; ++i) {
-    const double a = 1.0 / (1.0 + std::exp(-out[i]));
-    const double o = out[m + i];
-    const double k = (o > 30.0 ? o : std::log1p(std::exp(o))) * inv_tau;  // softplus / τ
-    z[i] += -std::expm1(-k * dt) * (a - z[i]);
+    double a, f;
+    gate_and_factor(out[i], out[m + i], dt_over_tau, a, f);
+    z[i] += f * (a - z[i]);
   }
 }
 
-HEARTEMU_SIMD_CLONES void gated_update_factors_lanes(const ChamberNet& net, const double* DZ, double dt, double* A,
+HEARTEMU_CLONES_WIDE void gated_update_factors_lanes(const ChamberNet& net, const double* DZ, double dt, double* A,
                                                    double* F) {
   constexpr int L = LaneLatentRate::kLanes;
   const int m = net.latent;
-  const double inv_tau = 1.0 / net.time_scale;
+  const double dt_over_tau = dt / net.time_scale;
 #pragma omp simd
-  for (int e = 0; e < m * L; ++e) {
-    A[e] = 1.0 / (1.0 + std::exp(-DZ[e]));
-    const double o = DZ[m * L + e];
-    const double k = (o > 30.0 ? o : std::log1p(std::exp(o))) * inv_tau;
-    F[e] = -std::expm1(-k * dt);
-  }
+  for (int e = 0; e < m * L; ++e) gate_and_factor(DZ[e], DZ[m * L + e], dt_over_tau, A[e], F[e]);
 }
 
 }  // namespace heartemu::surrogate
