@@ -212,7 +212,7 @@ void EmulatorLoopStepper::residual_and_jacobian(const double* x, double g, const
   }
   for (std::size_t i = 0; i < n; ++i) F_[i] = x[i] - h_full[unknowns_[i]] - g * F_[i];
   if (!with_jacobian) return;
-  for (int e : lu_.entries) J_[e] = (e / static_cast<int>(n) == e % static_cast<int>(n) ? 1.0 : 0.0) - g * J_[e];
+  for (std::size_t k = 0; k < lu_.entries.size(); ++k) J_[lu_.entries[k]] = lu_.entry_on_diagonal[k] - g * J_[lu_.entries[k]];
 }
 
 bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
@@ -220,7 +220,7 @@ bool EmulatorLoopStepper::step(double dt, std::vector<double>& y) {
   const bool bdf2 = has_previous_ && previous_dt_ == dt;
   const double g = (bdf2 ? 2.0 / 3.0 : 1.0) * dt;
   history_.resize(y.size());
-  for (std::size_t i = 0; i < y.size(); ++i) history_[i] = bdf2 ? (4.0 * y[i] - previous_[i]) / 3.0 : y[i];
+  for (std::size_t i = 0; i < y.size(); ++i) history_[i] = bdf2 ? (4.0 * y[i] - previous_[i]) * (1.0 / 3.0) : y[i];
   for (std::size_t c = 0; c < chambers_.size(); ++c) {
     chamber_hV_[c] = history_[chambers_[c].V];
     chamber_hmu0_[c] = history_[chambers_[c].mu0];

@@ -210,9 +210,9 @@ HEARTEMU_INLINE void EmulatorLoopBatch::residual_and_jacobian(bool with_jacobian
     for (int l = 0; l < L; ++l) F_[k * L + l] = x_[k * L + l] - history_[k * L + l] - g[l] * F_[k * L + l];
   }
   if (!with_jacobian) return;
-  for (int e : lu_.entries) {
-    double* a = &J_[static_cast<std::size_t>(e) * L];
-    const double diagonal = e / n == e % n ? 1.0 : 0.0;
+  for (std::size_t k = 0; k < lu_.entries.size(); ++k) {
+    double* a = &J_[static_cast<std::size_t>(lu_.entries[k]) * L];
+    const double diagonal = lu_.entry_on_diagonal[k];
 #pragma omp simd
     for (int l = 0; l < L; ++l) a[l] = diagonal - g[l] * a[l];
   }
@@ -232,7 +232,7 @@ HEARTEMU_CLONES_WIDE void EmulatorLoopBatch::step(double dt, EmulatorLoopStepper
     const bool bdf2 = st.has_previous_ && st.previous_dt_ == dt;
     const bool quadratic = bdf2 && st.has_older_;
     g_[l] = (bdf2 ? 2.0 / 3.0 : 1.0) * dt;
-    auto history = [&](int i) { return bdf2 ? (4.0 * yl[i] - st.previous_[i]) / 3.0 : yl[i]; };
+    auto history = [&](int i) { return bdf2 ? (4.0 * yl[i] - st.previous_[i]) * (1.0 / 3.0) : yl[i]; };
     for (int k = 0; k < n; ++k) {
       const int i = P.unknowns_[k];
       history_[k * L + l] = history(i);

@@ -22,7 +22,8 @@ HEARTEMU_INLINE double magnitude(double a) { return a < 0.0 ? -a : a; }
 
 /// LU without pivoting of the n×n matrices a[(i n + j) L + lane], all lanes, over the structural
 /// nonzeros of the factors only (s: the symbolic factorisation); good[lane] = 0 where a pivot is
-/// below 1e-12 of the largest entry of its row (or not finite).
+/// below 1e-12 of the largest entry of its row (or not finite). In place: L below the diagonal (its
+/// unit diagonal implied), U above it, and 1/U_kk on it.
 template <int L>
 HEARTEMU_INLINE void lanes_lu_factor(double* a, int n, const LuPattern& s, bool* good) {
   double inv[L], f[L];
@@ -41,6 +42,7 @@ HEARTEMU_INLINE void lanes_lu_factor(double* a, int n, const LuPattern& s, bool*
       // (false for NaN; an infinite row_max gives inf·1e-12 = inf: false too)
       good[l] = good[l] && magnitude(pivot) > 1e-12 * row_max[l] && row_max[l] - row_max[l] == 0.0;
       inv[l] = 1.0 / pivot;
+      rk[k * L + l] = inv[l];  // (the solve multiplies by it)
     }
     for (int i : s.below[k]) {
       double* ri = a + static_cast<std::ptrdiff_t>(i) * n * L;
@@ -54,7 +56,8 @@ HEARTEMU_INLINE void lanes_lu_factor(double* a, int n, const LuPattern& s, bool*
   }
 }
 
-/// Solves L U x = b in place for all lanes (b[i L + lane]).
+/// Solves L U x = b in place for all lanes (b[i L + lane]); a as lanes_lu_factor left it (the
+/// diagonal holds 1/U_kk).
 template <int L>
 HEARTEMU_INLINE void lanes_lu_solve(const double* a, int n, const LuPattern& s, double* b) {
   for (int i = 1; i < n; ++i) {
@@ -71,7 +74,7 @@ HEARTEMU_INLINE void lanes_lu_solve(const double* a, int n, const LuPattern& s, 
       for (int l = 0; l < L; ++l) b[k * L + l] -= rk[j * L + l] * b[j * L + l];
     }
 #pragma omp simd
-    for (int l = 0; l < L; ++l) b[k * L + l] /= rk[k * L + l];
+    for (int l = 0; l < L; ++l) b[k * L + l] *= rk[k * L + l];
   }
 }
 

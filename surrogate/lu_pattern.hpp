@@ -28,6 +28,7 @@ struct LuPattern {
       for (int j = 0; j < n; ++j) {
         if (!at(i, j)) continue;
         entries.push_back(i * n + j);
+        entry_on_diagonal.push_back(i == j ? 1.0 : 0.0);
         if (j > i) upper[i].push_back(j);
         if (j < i) lower[i].push_back(j), below[j].push_back(i);
       }
@@ -37,6 +38,7 @@ struct LuPattern {
   std::vector<std::vector<int>> upper;  ///< per row k: the columns j > k with U_kj ≠ 0
   std::vector<std::vector<int>> lower;  ///< per row i: the columns j < i with L_ij ≠ 0
   std::vector<int> entries;             ///< i n + j of every entry of the matrix or of its factors
+  std::vector<double> entry_on_diagonal;  ///< per entry of `entries`: 1 on the diagonal, else 0
 };
 
 }  // namespace heartemu::surrogate
