@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -26,6 +27,11 @@ training::TrainingSet shipped_set() {
   training::TrainingSet set = training::build_training_set(spec, source("tests/surrogate/data/lumped_emulator_live0d"));
   const auto shipped = surrogate::load_model(source("models/lumped_emulator.json"));
   for (auto& net : set.model.chambers) net.layers = shipped.chamber(net.name).layers;
+  // The shipped ranges, so that θ is normalized as in training (the four samples alone span one
+  // point per key but R_AR_SYS, C_AR_SYS, which the networks do not see).
+  for (auto& in : set.model.inputs) {
+    if (const auto* s = shipped.input(in.key)) in.min = s->min, in.max = s->max;
+  }
   return set;
 }
 
@@ -93,3 +99,27 @@ TEST(ClosedLoopFit, AnIterationLowersTheObjectiveAndMovesOnlyTheFittedLayer) {
   EXPECT_THROW(training::closed_loop_fit(set, bad, log), heartemu::InputError);
 }
 
+
+// The bias weight κ (ClosedLoopFitOptions::bias_weight) adds κ Σ_b (mean_s e_{s,b})² to Φ: with it
+// one iteration leaves a smaller systematic offset than without, from the same weights.
+TEST(ClosedLoopFit, TheBiasWeightShrinksTheMeanError) {
+  auto o = lv_options();
+  o.iterations = 1;
+  auto offset = [](const std::vector<double>& m) {
+    double s = 0.0;
+    for (double v : m) s += v * v;
+    return std::sqrt(s);
+  };
+  std::ostringstream log;
+  training::TrainingSet plain = shipped_set();
+  const auto r0 = training::closed_loop_fit(plain, o, log);
+  o.bias_weight = 100.0;
+  training::TrainingSet biased = shipped_set();
+  const auto r1 = training::closed_loop_fit(biased, o, log);
+  ASSERT_EQ(r0.train_mean_before.size(), 4u);
+  EXPECT_EQ(r0.train_mean_before, r1.train_mean_before);
+  EXPECT_EQ(r1.accepted_steps, 1) << log.str();
+  std::printf("mean-error norm: %.3e before, after one iteration %.3e (kappa 0), %.3e (kappa 100)\n",
+              offset(r0.train_mean_before), offset(r0.train_mean_after), offset(r1.train_mean_after));
+  EXPECT_LT(offset(r1.train_mean_after), 0.5 * offset(r0.train_mean_after)) << log.str();
+}

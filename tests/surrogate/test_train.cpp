@@ -91,6 +91,30 @@ TEST(Train, BuildsNormalizedTrajectories) {
   EXPECT_THROW(training::parse_train_spec(bad_latent, "toy.toml"), heartemu::InputError);
 }
 
+TEST(Train, TrainingRangeIsTheDesignBox) {
+  // The samples span R_AR_SYS 0.384-0.576; a design that declares a wider box gives the model that
+  // box (the base case's 0.48 is inside either way; a key of the design outside the box keeps its span).
+  const auto dir = std::filesystem::temp_directory_path() / ("heartemu_train_box_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(dataset(), dir, std::filesystem::copy_options::recursive);
+  std::ofstream(dir / "design.toml", std::ios::app) << "\n[[parameters]]\nkey = \"circulation.R_AR_SYS\"\nmin = 0.3\nmax = 0.7\n"
+                                                    << "\n[[parameters]]\nkey = \"circulation.C_AR_SYS\"\nmin = 1.3\nmax = 1.6\n";
+  const auto spec = training::parse_train_spec(kSpec, "toy.toml");
+  const auto span = training::build_training_set(spec, dataset());
+  const auto boxed = training::build_training_set(spec, dir.string());
+  const auto* r0 = span.model.input("circulation.R_AR_SYS");
+  const auto* r1 = boxed.model.input("circulation.R_AR_SYS");
+  const auto* c1 = boxed.model.input("circulation.C_AR_SYS");
+  ASSERT_TRUE(r0 && r1 && c1);
+  EXPECT_DOUBLE_EQ(r0->min, 0.384);
+  EXPECT_DOUBLE_EQ(r0->max, 0.576);
+  EXPECT_DOUBLE_EQ(r1->min, 0.3);
+  EXPECT_DOUBLE_EQ(r1->max, 0.7);
+  EXPECT_DOUBLE_EQ(c1->min, 1.2);  // the samples' 1.2 and 1.8 lie outside the declared 1.3-1.6
+  EXPECT_DOUBLE_EQ(c1->max, 1.8);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Train, RelativeLossFitsToo) {
   auto spec = training::parse_train_spec(std::string(kSpec) + "relative_floor = 0.02\n", "toy.toml");
   ASSERT_DOUBLE_EQ(spec.relative_floor, 0.02);

@@ -3,10 +3,14 @@
 //   models/lumped_emulator_test.csv    the held-out samples (design lumped_emulator_test.toml: 30 points,
 //                                      the 28 where the FOM reaches a limit cycle; limit_cycle = 1)
 //   models/lumped_emulator_live0d.csv  column E with R_AR_SYS or C_AR_SYS 20 % outside the training range
+//   models/lumped_emulator_confirm.csv a second held-out set (lumped_emulator_confirm.toml: the test box,
+//                                      another seed; 29 of 30 periodic), evaluated only with the shipped
+//                                      model after the held-out set had ranked the candidate fits
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
 // STATUS: the format-2 model (learned RU permissivity, exact crossbridges, fitted with the biomarker
-// term) meets the live-0D limits and the held-out SV, pmax and Qmax ones, not yet the held-out EDV/ESV
-// of both ventricles (docs/emulators.md §7): the held-out test fails today, hence the label `slow`.
+// term, then the two-layer closed-loop fit) meets the live-0D limits and the held-out EDV, SV, pmax and
+// Qmax ones and ESV_RV, not yet ESV_LV (2.16 % and 2.45 % at worst on the two held-out sets;
+// docs/emulators.md §7): both held-out tests fail today, hence the label `slow`.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
 #include <gtest/gtest.h>
@@ -66,6 +70,13 @@ TEST(LumpedEmulator, HeldOutErrorsWithinTheIssueLimits) {
   const Emulator e = shipped();
   const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_test.csv");
   ASSERT_GE(pairs.size(), 20u);  // the issue's 20 held-out samples (28 periodic of 30)
+  check(compare_pairs(pairs), 0.02, 0.05);
+}
+
+TEST(LumpedEmulator, SecondHeldOutSetWithinTheIssueLimits) {
+  const Emulator e = shipped();
+  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_confirm.csv");
+  ASSERT_GE(pairs.size(), 20u);  // 29 periodic of 30
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 

@@ -140,6 +140,7 @@ class ClosedLoopFit {
     start_cycles();
     report.train_before = max_errors(train_, states_);
     report.validation_before = max_errors(validation_, states_);
+    report.train_mean_before = mean_errors(train_, states_);
     double phi = objective(set_.model, states_);
     report.objective_before = phi;
     say("start", phi, report.train_before, report.validation_before);
@@ -182,6 +183,13 @@ class ClosedLoopFit {
     report.objective_after = phi;
     report.train_after = max_errors(train_, states_);
     report.validation_after = max_errors(validation_, states_);
+    report.train_mean_after = mean_errors(train_, states_);
+    progress_ << "train: closed-loop fit: mean rel. training";
+    for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) {
+      progress_ << " " << o_.biomarkers[b] << " " << format_number(100.0 * report.train_mean_before[b]) << "% -> "
+                << format_number(100.0 * report.train_mean_after[b]) << "%";
+    }
+    progress_ << "\n" << std::flush;
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
   }
@@ -224,6 +232,17 @@ class ClosedLoopFit {
     }
     return m;
   }
+  std::vector<double> mean_errors(const std::vector<std::size_t>& samples, const std::vector<CycleState>& states) const {
+    std::vector<double> m(o_.biomarkers.size(), 0.0);
+    std::size_t n = 0;
+    for (std::size_t s : samples) {
+      if (!states[s].ok) continue;
+      ++n;
+      for (std::size_t b = 0; b < m.size(); ++b) m[b] += error(states[s], s, b);
+    }
+    for (double& v : m) v /= static_cast<double>(std::max<std::size_t>(n, 1));
+    return m;
+  }
   /// The teacher-forced weight of a chamber's squared P̄ error: ν / (steps · samples).
   double tf_scale(std::size_t c) const {
     return o_.mse_weight / static_cast<double>(set_.chambers[c].steps * train_.size());
@@ -234,6 +253,13 @@ class ClosedLoopFit {
       for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) phi += std::pow(error(states[s], s, b), 2);
     }
     phi /= static_cast<double>(train_.size() * o_.biomarkers.size());
+    if (o_.bias_weight > 0.0) {
+      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) {
+        double mean = 0.0;
+        for (std::size_t s : train_) mean += error(states[s], s, b);
+        phi += o_.bias_weight * std::pow(mean / static_cast<double>(train_.size()), 2);
+      }
+    }
     for (std::size_t c : fit_chambers_) {
       double sum = 0.0;
       for (std::size_t s : train_) {
@@ -353,6 +379,17 @@ class ClosedLoopFit {
     g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(np));
     A.noalias() += J.transpose() * J;
     g.noalias() += J.transpose() * R;
+    if (o_.bias_weight > 0.0) {  // rows √κ · mean_s e_{s,b}
+      const double rb = std::sqrt(o_.bias_weight) / static_cast<double>(ns);
+      Eigen::MatrixXd Jb = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nb), static_cast<Eigen::Index>(np));
+      Eigen::VectorXd Rb = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nb));
+      for (std::size_t i = 0; i < ns; ++i) {
+        Jb += rb * lin.J.middleRows(static_cast<Eigen::Index>(i * nb), static_cast<Eigen::Index>(nb));
+        Rb += rb * lin.e.segment(static_cast<Eigen::Index>(i * nb), static_cast<Eigen::Index>(nb));
+      }
+      A.noalias() += Jb.transpose() * Jb;
+      g.noalias() += Jb.transpose() * Rb;
+    }
     // Teacher-forced P̄ errors of each fitted chamber: columns of its own weights.
     for (std::size_t c : fit_chambers_) {
       std::vector<std::size_t> cols;

@@ -5,7 +5,9 @@
 /// own closed loop — the relative biomarker errors e_{s,b} = B_b/B_b^FOM − 1 of the training samples
 /// at the emulator's limit cycle — plus ν times the teacher-forced squared error of P̄ (which keeps
 /// the network's trajectory close to the RU's):
-///   Φ(w) = mean_{s,b} e_{s,b}(w)² + ν Σ_c mean_{s,t} δ_{c,s}(t; w)².
+///   Φ(w) = mean_{s,b} e_{s,b}(w)² + ν Σ_c mean_{s,t} δ_{c,s}(t; w)² [+ κ Σ_b (mean_s e_{s,b})²].
+/// The first term holds each biomarker's offset over the samples only as much as the teacher-forced
+/// term lets it; κ weighs that offset on its own (ClosedLoopFitOptions::bias_weight).
 /// The biomarker term of the loss (permissivity_sensitivity.hpp) is a linear model of e in the
 /// teacher-forced P̄ error; what it leaves is nonlinear (docs/emulators.md §7, item 13). Here e is the
 /// closed loop itself, and a step is taken only when it lowers Φ.
@@ -35,6 +37,9 @@ struct ClosedLoopFitOptions {
   int layers = 1;                            ///< the last this many layers move (1: the output layer)
   std::vector<std::string> biomarkers{"EDV_LV", "ESV_LV", "pmax_LV", "EDV_RV", "ESV_RV", "pmax_RV", "Qmax_AV", "Qmax_PV"};
   double mse_weight = 1.0;                   ///< ν
+  /// κ: weight of the squared mean error per biomarker over the fitted samples (the systematic
+  /// offset), added to Φ as κ Σ_b (mean_s e_{s,b})²; 0 = off.
+  double bias_weight = 0.0;
   double cycle_tolerance = 1e-7;             ///< of the limit-cycle runs
   int max_beats = 400;
   double weight_step = 1e-4;                 ///< forward-difference step of a weight
@@ -52,6 +57,8 @@ struct ClosedLoopFitReport {
   double objective_before = 0.0, objective_after = 0.0;
   /// max |e| per biomarker (options order) over the training / validation samples, before and after.
   std::vector<double> train_before, train_after, validation_before, validation_after;
+  /// mean e per biomarker (signed: the systematic offset) over the training samples, before and after.
+  std::vector<double> train_mean_before, train_mean_after;
   double wall_seconds = 0.0;
 };
 

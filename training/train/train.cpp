@@ -100,9 +100,12 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.closed_loop_fit_mse_weight = t["closed_loop_fit_mse_weight"].value_or(s.closed_loop_fit_mse_weight);
   s.closed_loop_fit_validation = t["closed_loop_fit_validation"].value_or(s.closed_loop_fit_validation);
   s.closed_loop_fit_layers = t["closed_loop_fit_layers"].value_or(s.closed_loop_fit_layers);
+  s.closed_loop_fit_bias_weight = t["closed_loop_fit_bias_weight"].value_or(s.closed_loop_fit_bias_weight);
   assign_array(t["closed_loop_fit_chambers"].as_array(), s.closed_loop_fit_chambers, std::string());
-  if (s.closed_loop_fit_iterations < 0 || s.closed_loop_fit_mse_weight < 0.0 || s.closed_loop_fit_layers < 1) {
-    throw InputError(label + ": [training] closed_loop_fit_iterations >= 0, closed_loop_fit_mse_weight >= 0 and closed_loop_fit_layers >= 1");
+  if (s.closed_loop_fit_iterations < 0 || !(s.closed_loop_fit_mse_weight >= 0.0) || s.closed_loop_fit_layers < 1 ||
+      !(s.closed_loop_fit_bias_weight >= 0.0)) {
+    throw InputError(label + ": [training] closed_loop_fit_iterations >= 0, closed_loop_fit_mse_weight >= 0, "
+                     "closed_loop_fit_bias_weight >= 0 and closed_loop_fit_layers >= 1");
   }
   assign_array(t["sensitivity_chambers"].as_array(), s.sensitivity_chambers, std::string());
   if (s.biomarker_weight < 0.0 || s.biomarker_diagonal < 0.0 || (s.biomarker_diagonal > 0.0 && s.biomarker_weight <= 0.0) ||
@@ -240,6 +243,27 @@ int add_closed_loop_trajectories(TrainingSet& set, int steps, double T) {
   return added;
 }
 
+/// The sampled ranges [min, max] of a design as written ([[parameters]] key, min, max).
+std::map<std::string, std::pair<double, double>> design_ranges(const std::string& design_text, const std::string& label) {
+  std::map<std::string, std::pair<double, double>> ranges;
+  toml::table t;
+  try {
+    t = toml::parse(design_text, label);
+  } catch (const toml::parse_error& e) {
+    throw InputError(label + ": " + std::string(e.description()));
+  }
+  if (const auto* params = t["parameters"].as_array()) {
+    for (const auto& node : *params) {
+      const auto* p = node.as_table();
+      if (!p) continue;
+      const auto key = (*p)["key"].value<std::string>();
+      const auto lo = (*p)["min"].value<double>(), hi = (*p)["max"].value<double>();
+      if (key && lo && hi) ranges[*key] = {*lo, *hi};
+    }
+  }
+  return ranges;
+}
+
 }  // namespace
 
 TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset_dir) {
@@ -346,6 +370,16 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
       in.min = std::min(in.min, v);
       in.max = std::max(in.max, v);
     }
+  }
+  // The training range of a sampled key is the design's box (the samples fill it: a Latin hypercube
+  // leaves up to one stratum uncovered at each face, and the base case may sit on a face), or the
+  // samples' span where that is wider.
+  const auto box = design_ranges(read_text_file(paths.design()), paths.design());
+  for (auto& in : m.inputs) {
+    const auto it = box.find(in.key);
+    if (it == box.end()) continue;
+    in.min = std::min(in.min, it->second.first);
+    in.max = std::max(in.max, it->second.second);
   }
   // Split (seeded Fisher-Yates over the ok samples).
   const std::size_t n = samples.size();
@@ -722,6 +756,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     o.mse_weight = spec.closed_loop_fit_mse_weight;
     o.include_validation = spec.closed_loop_fit_validation;
     o.layers = spec.closed_loop_fit_layers;
+    o.bias_weight = spec.closed_loop_fit_bias_weight;
     o.warmup_beats = spec.warmup_beats;
     o.threads = spec.threads;
     o.checkpoint_path = out_path + ".checkpoint";

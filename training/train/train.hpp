@@ -118,6 +118,9 @@ struct TrainSpec {
   std::vector<std::string> closed_loop_fit_chambers{"LV", "RV"};
   double closed_loop_fit_mse_weight = 1.0;
   int closed_loop_fit_layers = 1;  ///< the last this many layers of each network move (1: the output layer)
+  /// κ of the closed-loop fit: weight of each biomarker's squared mean error over the fitted samples
+  /// (ClosedLoopFitOptions::bias_weight); 0 = off.
+  double closed_loop_fit_bias_weight = 0.0;
   bool closed_loop_fit_validation = false;  ///< fit the validation samples too (ClosedLoopFitOptions::include_validation)
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
