@@ -155,7 +155,9 @@ class ClosedLoopFit {
         break;
       }
       bool accepted = false;
-      for (int attempt = 0; attempt < 6 && !accepted; ++attempt, mu *= 4.0) {
+      // Up to 12 tries (μ up to 4^11 ≈ 4e6 times its start): with a dominant teacher-forced term
+      // (ν = 10) six tries (μ ≤ 1) found no step that lowers Φ (docs/emulators.md §7, item 18).
+      for (int attempt = 0; attempt < 12 && !accepted; ++attempt, mu *= 4.0) {
         Eigen::MatrixXd D = A;
         D.diagonal() += mu * A.diagonal() + Eigen::VectorXd::Constant(A.rows(), 1e-12 * A.diagonal().maxCoeff());
         const Eigen::VectorXd step = -D.ldlt().solve(g);
