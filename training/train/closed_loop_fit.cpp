@@ -256,11 +256,7 @@ class ClosedLoopFit {
     }
     phi /= static_cast<double>(train_.size() * o_.biomarkers.size());
     if (o_.bias_weight > 0.0) {
-      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) {
-        double mean = 0.0;
-        for (std::size_t s : train_) mean += error(states[s], s, b);
-        phi += o_.bias_weight * std::pow(mean / static_cast<double>(train_.size()), 2);
-      }
+      for (double mean : mean_errors(train_, states)) phi += o_.bias_weight * mean * mean;
     }
     for (std::size_t c : fit_chambers_) {
       double sum = 0.0;

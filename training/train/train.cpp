@@ -243,7 +243,10 @@ int add_closed_loop_trajectories(TrainingSet& set, int steps, double T) {
   return added;
 }
 
-/// The sampled ranges [min, max] of a design as written ([[parameters]] key, min, max).
+/// The sampled ranges [min, max] of a design as written ([[parameters]] key, min, max). Not
+/// load_design: that resolves the design's base case from the design's own folder, which a dataset
+/// folder is not (the dataset keeps its copy of the case), and the ranges were validated when the
+/// dataset was made.
 std::map<std::string, std::pair<double, double>> design_ranges(const std::string& design_text, const std::string& label) {
   std::map<std::string, std::pair<double, double>> ranges;
   toml::table t;
