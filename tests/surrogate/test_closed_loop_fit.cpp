@@ -123,3 +123,38 @@ TEST(ClosedLoopFit, TheBiasWeightShrinksTheMeanError) {
               offset(r0.train_mean_before), offset(r0.train_mean_after), offset(r1.train_mean_after));
   EXPECT_LT(offset(r1.train_mean_after), 0.5 * offset(r0.train_mean_after)) << log.str();
 }
+
+// The biomarker weights ω_b enter Φ as (ω_b e_{s,b})²: with ν = 0 and ω = (0, 1, 0, 0) the objective
+// is the mean square of the ESV_LV errors over all four biomarker slots, and one iteration that sees
+// only ESV_LV leaves a smaller mean square of the ESV_LV errors than the uniformly weighted one.
+TEST(ClosedLoopFit, BiomarkerWeightsSelectWhatTheFitLowers) {
+  auto o = lv_options();
+  o.iterations = 1;
+  o.mse_weight = 0.0;
+  std::ostringstream log;
+  auto esv_mean_square = [&](training::TrainingSet& set) {  // at set's current weights
+    const auto lin = training::closed_loop_linearization(set, o, log);
+    double sum = 0.0;
+    const Eigen::Index samples = lin.e.size() / 4;
+    for (Eigen::Index s = 0; s < samples; ++s) sum += lin.e[s * 4 + 1] * lin.e[s * 4 + 1];
+    return sum / static_cast<double>(samples);
+  };
+  training::TrainingSet uniform_set = shipped_set();
+  const double before = esv_mean_square(uniform_set);
+  training::closed_loop_fit(uniform_set, o, log);
+  const double uniform = esv_mean_square(uniform_set);
+  o.biomarker_weights = {0.0, 1.0, 0.0, 0.0};
+  training::TrainingSet weighted_set = shipped_set();
+  const auto r = training::closed_loop_fit(weighted_set, o, log);
+  EXPECT_NEAR(r.objective_before, before / 4.0, 1e-12 * before) << log.str();
+  EXPECT_EQ(r.accepted_steps, 1) << log.str();
+  const double weighted = esv_mean_square(weighted_set);
+  // (the fit's own limit cycles, warm-started: they agree to the cycle tolerance, not bitwise)
+  EXPECT_NEAR(r.objective_after, weighted / 4.0, 1e-4 * weighted) << log.str();
+  std::printf("mean square ESV_LV error %.3e before, after one iteration %.3e (uniform), %.3e (ESV_LV only)\n",
+              before, uniform, weighted);
+  EXPECT_LT(weighted, uniform) << log.str();
+  o.biomarker_weights = {1.0, 1.0};
+  training::TrainingSet bad = shipped_set();
+  EXPECT_THROW(training::closed_loop_fit(bad, o, log), InputError);
+}

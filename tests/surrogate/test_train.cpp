@@ -292,3 +292,18 @@ TEST(Train, BiomarkerTermMeasuresSensitivitiesOnceRelinearizesInRoundsAndInitial
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "biomarker_weight = 1.0\nbiomarker_diagonal = -1.0\n", "toy.toml"),
                heartemu::InputError);
 }
+
+// [training] closed_loop_fit_biomarker_weights: a table by biomarker name; unknown names, negative
+// or non-numeric weights are input errors.
+TEST(Train, ClosedLoopBiomarkerWeightsFromTheSpec) {
+  const auto spec = training::parse_train_spec(
+      std::string(kSpec) + "closed_loop_fit_biomarker_weights = { Qmax_AV = 0.4, Qmax_PV = 0.4 }\n", "toy.toml");
+  ASSERT_EQ(spec.closed_loop_fit_biomarker_weights.size(), 2u);
+  EXPECT_DOUBLE_EQ(spec.closed_loop_fit_biomarker_weights.at("Qmax_AV"), 0.4);
+  EXPECT_TRUE(training::parse_train_spec(kSpec, "toy.toml").closed_loop_fit_biomarker_weights.empty());
+  for (const char* bad : {"{ Qmax_MV = 0.4 }", "{ Qmax_AV = -1.0 }", "{ Qmax_AV = \"x\" }", "[0.4]"}) {
+    EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "closed_loop_fit_biomarker_weights = " + bad + "\n", "toy.toml"),
+                 heartemu::InputError)
+        << bad;
+  }
+}

@@ -115,6 +115,13 @@ class ClosedLoopFit {
         if (!set.biomarkers[s].count(b)) throw InputError("closed-loop fit: the dataset has no biomarker " + b);
       }
     }
+    if (!o.biomarker_weights.empty() && o.biomarker_weights.size() != o.biomarkers.size()) {
+      throw InputError("closed-loop fit: " + std::to_string(o.biomarker_weights.size()) + " biomarker weights for " +
+                       std::to_string(o.biomarkers.size()) + " biomarkers");
+    }
+    for (double w : o.biomarker_weights) {
+      if (!(w >= 0.0) || !std::isfinite(w)) throw InputError("closed-loop fit: a biomarker weight must be finite and >= 0");
+    }
   }
 
   /// The limit cycles at the current weights; training samples without one are left out.
@@ -226,6 +233,8 @@ class ClosedLoopFit {
   double error(const CycleState& cs, std::size_t s, std::size_t b) const {
     return cs.B[b] / set_.biomarkers[s].at(o_.biomarkers[b]) - 1.0;
   }
+  /// ω_b (ClosedLoopFitOptions::biomarker_weights).
+  double omega(std::size_t b) const { return o_.biomarker_weights.empty() ? 1.0 : o_.biomarker_weights[b]; }
   std::vector<double> max_errors(const std::vector<std::size_t>& samples, const std::vector<CycleState>& states) const {
     std::vector<double> m(o_.biomarkers.size(), 0.0);
     for (std::size_t s : samples) {
@@ -252,11 +261,12 @@ class ClosedLoopFit {
   double objective(const surrogate::EmulatorModel& model, const std::vector<CycleState>& states) const {
     double phi = 0.0;
     for (std::size_t s : train_) {
-      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) phi += std::pow(error(states[s], s, b), 2);
+      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) phi += std::pow(omega(b) * error(states[s], s, b), 2);
     }
     phi /= static_cast<double>(train_.size() * o_.biomarkers.size());
     if (o_.bias_weight > 0.0) {
-      for (double mean : mean_errors(train_, states)) phi += o_.bias_weight * mean * mean;
+      const std::vector<double> means = mean_errors(train_, states);
+      for (std::size_t b = 0; b < means.size(); ++b) phi += o_.bias_weight * std::pow(omega(b) * means[b], 2);
     }
     for (std::size_t c : fit_chambers_) {
       double sum = 0.0;
@@ -370,7 +380,14 @@ class ClosedLoopFit {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size();
     const double re = 1.0 / std::sqrt(static_cast<double>(ns * nb));
-    const ClosedLoopLinearization lin = linearize();
+    ClosedLoopLinearization lin = linearize();
+    for (std::size_t i = 0; i < ns; ++i) {  // rows ω_b e_{s,b}
+      for (std::size_t b = 0; b < nb; ++b) {
+        const auto row = static_cast<Eigen::Index>(i * nb + b);
+        lin.J.row(row) *= omega(b);
+        lin.e[row] *= omega(b);
+      }
+    }
     const Eigen::MatrixXd J = re * lin.J;
     const Eigen::VectorXd R = re * lin.e;
     A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));

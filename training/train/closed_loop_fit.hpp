@@ -5,7 +5,8 @@
 /// own closed loop — the relative biomarker errors e_{s,b} = B_b/B_b^FOM − 1 of the training samples
 /// at the emulator's limit cycle — plus ν times the teacher-forced squared error of P̄ (which keeps
 /// the network's trajectory close to the RU's):
-///   Φ(w) = mean_{s,b} e_{s,b}(w)² + ν Σ_c mean_{s,t} δ_{c,s}(t; w)² [+ κ Σ_b (mean_s e_{s,b})²].
+///   Φ(w) = mean_{s,b} (ω_b e_{s,b}(w))² + ν Σ_c mean_{s,t} δ_{c,s}(t; w)² [+ κ Σ_b (ω_b mean_s e_{s,b})²],
+/// ω_b a weight per biomarker (ClosedLoopFitOptions::biomarker_weights; 1 by default).
 /// The first term holds each biomarker's offset over the samples only as much as the teacher-forced
 /// term lets it; κ weighs that offset on its own (ClosedLoopFitOptions::bias_weight).
 /// The biomarker term of the loss (permissivity_sensitivity.hpp) is a linear model of e in the
@@ -37,6 +38,10 @@ struct ClosedLoopFitOptions {
   int layers = 1;                            ///< the last this many layers move (1: the output layer)
   std::vector<std::string> biomarkers{"EDV_LV", "ESV_LV", "pmax_LV", "EDV_RV", "ESV_RV", "pmax_RV", "Qmax_AV", "Qmax_PV"};
   double mse_weight = 1.0;                   ///< ν
+  /// ω_b per entry of `biomarkers` (empty: all 1). E.g. the requirement's tolerance of the volumes
+  /// over each biomarker's own (2 % / 5 % = 0.4 for Qmax), so that Φ weighs every error in units of
+  /// what it may be.
+  std::vector<double> biomarker_weights;
   /// κ: weight of the squared mean error per biomarker over the fitted samples (the systematic
   /// offset), added to Φ as κ Σ_b (mean_s e_{s,b})²; 0 = off.
   double bias_weight = 0.0;

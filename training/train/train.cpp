@@ -102,6 +102,23 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.closed_loop_fit_layers = t["closed_loop_fit_layers"].value_or(s.closed_loop_fit_layers);
   s.closed_loop_fit_bias_weight = t["closed_loop_fit_bias_weight"].value_or(s.closed_loop_fit_bias_weight);
   assign_array(t["closed_loop_fit_chambers"].as_array(), s.closed_loop_fit_chambers, std::string());
+  if (const auto node = t["closed_loop_fit_biomarker_weights"]; node) {
+    const toml::table* weights = node.as_table();
+    if (!weights) throw InputError(label + ": [training] closed_loop_fit_biomarker_weights must be a table { name = weight }");
+    for (const auto& [name, value] : *weights) {
+      const auto w = value.value<double>();
+      const std::string key(name.str());
+      const ClosedLoopFitOptions defaults;
+      if (std::find(defaults.biomarkers.begin(), defaults.biomarkers.end(), key) == defaults.biomarkers.end()) {
+        throw InputError(label + ": [training] closed_loop_fit_biomarker_weights: " + key +
+                         " is not a biomarker of the closed-loop fit (EDV, ESV, pmax of LV and RV, Qmax_AV, Qmax_PV)");
+      }
+      if (!w || !(*w >= 0.0) || !std::isfinite(*w)) {
+        throw InputError(label + ": [training] closed_loop_fit_biomarker_weights." + key + " must be a number >= 0");
+      }
+      s.closed_loop_fit_biomarker_weights[key] = *w;
+    }
+  }
   if (s.closed_loop_fit_iterations < 0 || !(s.closed_loop_fit_mse_weight >= 0.0) || s.closed_loop_fit_layers < 1 ||
       !(s.closed_loop_fit_bias_weight >= 0.0)) {
     throw InputError(label + ": [training] closed_loop_fit_iterations >= 0, closed_loop_fit_mse_weight >= 0, "
@@ -760,6 +777,12 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     o.include_validation = spec.closed_loop_fit_validation;
     o.layers = spec.closed_loop_fit_layers;
     o.bias_weight = spec.closed_loop_fit_bias_weight;
+    if (!spec.closed_loop_fit_biomarker_weights.empty()) {
+      for (const auto& b : o.biomarkers) {
+        const auto it = spec.closed_loop_fit_biomarker_weights.find(b);
+        o.biomarker_weights.push_back(it == spec.closed_loop_fit_biomarker_weights.end() ? 1.0 : it->second);
+      }
+    }
     o.warmup_beats = spec.warmup_beats;
     o.threads = spec.threads;
     o.checkpoint_path = out_path + ".checkpoint";

@@ -121,6 +121,9 @@ struct TrainSpec {
   /// κ of the closed-loop fit: weight of each biomarker's squared mean error over the fitted samples
   /// (ClosedLoopFitOptions::bias_weight); 0 = off.
   double closed_loop_fit_bias_weight = 0.0;
+  /// ω_b of the closed-loop fit by biomarker name ([training] closed_loop_fit_biomarker_weights =
+  /// { Qmax_AV = 0.4, ... }; ClosedLoopFitOptions::biomarker_weights); a biomarker not named has 1.
+  std::map<std::string, double> closed_loop_fit_biomarker_weights;
   bool closed_loop_fit_validation = false;  ///< fit the validation samples too (ClosedLoopFitOptions::include_validation)
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
