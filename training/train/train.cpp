@@ -786,7 +786,11 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     o.warmup_beats = spec.warmup_beats;
     o.threads = spec.threads;
     o.checkpoint_path = out_path + ".checkpoint";
-    progress << "train: closed-loop fit (" << o.iterations << " Levenberg-Marquardt iterations)\n";
+    // The model as the earlier stages left it: other closed-loop settings can start from it
+    // ([training] initial_weights, the earlier stages' iterations 0) instead of repeating them.
+    surrogate::save_model(out_path + ".before_closed_loop", set.model);
+    progress << "train: closed-loop fit (" << o.iterations << " Levenberg-Marquardt iterations; the model before it: "
+             << out_path << ".before_closed_loop)\n";
     const ClosedLoopFitReport r = closed_loop_fit(set, o, progress);
     report.wall_seconds += r.wall_seconds;
   }
