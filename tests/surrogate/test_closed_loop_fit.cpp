@@ -4,6 +4,7 @@
 // chamber moves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -20,10 +21,11 @@ namespace {
 
 std::string source(const std::string& path) { return std::string(HEARTEMU_SOURCE_DIR) + "/" + path; }
 
-/// The shipped spec and weights on the live-0D samples, all four in the training split.
-training::TrainingSet shipped_set() {
+/// The shipped spec and weights on the live-0D samples, all four in the training split (or that
+/// fraction in the validation split).
+training::TrainingSet shipped_set(double validation_fraction = 0.0) {
   auto spec = training::load_train_spec(source("models/lumped_emulator.train.toml"));
-  spec.validation_fraction = 0.0;
+  spec.validation_fraction = validation_fraction;
   training::TrainingSet set = training::build_training_set(spec, source("tests/surrogate/data/lumped_emulator_live0d"));
   const auto shipped = surrogate::load_model(source("models/lumped_emulator.json"));
   for (auto& net : set.model.chambers) net.layers = shipped.chamber(net.name).layers;
@@ -157,4 +159,28 @@ TEST(ClosedLoopFit, BiomarkerWeightsSelectWhatTheFitLowers) {
   o.biomarker_weights = {1.0, 1.0};
   training::TrainingSet bad = shipped_set();
   EXPECT_THROW(training::closed_loop_fit(bad, o, log), InputError);
+}
+
+// Early stopping keeps the iteration with the lowest validation objective: with one of the four
+// samples held out of the fit, the kept weights are those of the recorded minimum, and a fresh
+// start from them measures that minimum again (to the limit-cycle tolerance).
+TEST(ClosedLoopFit, EarlyStoppingKeepsTheBestValidationIteration) {
+  auto o = lv_options();
+  o.iterations = 3;
+  o.mse_weight = 0.0;  // (free to overfit the three fitted samples)
+  o.early_stopping = true;
+  std::ostringstream log;
+  training::TrainingSet set = shipped_set(0.25);
+  const auto r = training::closed_loop_fit(set, o, log);
+  ASSERT_EQ(r.validation_objectives.size(), static_cast<std::size_t>(r.accepted_steps) + 1) << log.str();
+  ASSERT_GE(r.accepted_steps, 1) << log.str();
+  const auto best = std::min_element(r.validation_objectives.begin(), r.validation_objectives.end());
+  EXPECT_EQ(r.best_iteration, best - r.validation_objectives.begin()) << log.str();
+  std::printf("validation objective per iteration:");
+  for (double v : r.validation_objectives) std::printf(" %.3e", v);
+  std::printf("; kept iteration %d\n", r.best_iteration);
+  o.iterations = 0;
+  const auto again = training::closed_loop_fit(set, o, log);
+  ASSERT_EQ(again.validation_objectives.size(), 1u);
+  EXPECT_NEAR(again.validation_objectives[0], *best, 1e-4 * *best) << log.str();
 }

@@ -307,3 +307,12 @@ TEST(Train, ClosedLoopBiomarkerWeightsFromTheSpec) {
         << bad;
   }
 }
+
+// closed_loop_fit_early_stopping needs the validation samples out of the fit.
+TEST(Train, ClosedLoopEarlyStoppingNeedsValidationOutOfTheFit) {
+  const auto spec = training::parse_train_spec(std::string(kSpec) + "closed_loop_fit_early_stopping = true\n", "toy.toml");
+  EXPECT_TRUE(spec.closed_loop_fit_early_stopping);
+  EXPECT_THROW(training::parse_train_spec(
+                   std::string(kSpec) + "closed_loop_fit_early_stopping = true\nclosed_loop_fit_validation = true\n", "toy.toml"),
+               heartemu::InputError);
+}

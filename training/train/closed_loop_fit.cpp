@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <functional>
 #include <map>
 #include <memory>
@@ -148,6 +149,16 @@ class ClosedLoopFit {
     report.train_before = max_errors(train_, states_);
     report.validation_before = max_errors(validation_, states_);
     report.train_mean_before = mean_errors(train_, states_);
+    // Early stopping (ClosedLoopFitOptions::early_stopping): the weights of the iteration whose
+    // validation samples have the lowest biomarker objective.
+    const bool early = o_.early_stopping && !validation_.empty();
+    double best_validation = validation_objective(states_);
+    surrogate::EmulatorModel best_model = set_.model;
+    std::vector<CycleState> best_states = states_;
+    if (early) {
+      report.validation_objectives.push_back(best_validation);
+      progress_ << "train: closed-loop fit: validation objective " << format_number(best_validation) << " at the start\n";
+    }
     double phi = objective(set_.model, states_);
     report.objective_before = phi;
     say("start", phi, report.train_before, report.validation_before);
@@ -182,12 +193,28 @@ class ClosedLoopFit {
           states_ = std::move(trial_states);
           ++report.accepted_steps;
           if (!o_.checkpoint_path.empty()) surrogate::save_model(o_.checkpoint_path, set_.model);
+          if (early) {
+            const double v = validation_objective(states_);
+            report.validation_objectives.push_back(v);
+            progress_ << "train: closed-loop fit: validation objective " << format_number(v) << "\n";
+            if (v < best_validation) {
+              best_validation = v, best_model = set_.model, best_states = states_;
+              report.best_iteration = it;
+            }
+          }
           mu = std::max(mu / 12.0, 1e-8);  // the loop's mu *= 4 follows
         }
       }
       say("iteration " + std::to_string(it) + (accepted ? "" : " (no step lowers the objective)"), phi,
           max_errors(train_, states_), max_errors(validation_, states_));
       if (!accepted) break;
+    }
+    if (early) {
+      progress_ << "train: closed-loop fit: early stopping keeps iteration " << report.best_iteration
+                << " (validation objective " << format_number(best_validation) << ")\n";
+      set_.model = std::move(best_model);
+      states_ = std::move(best_states);
+      phi = objective(set_.model, states_);
     }
     report.objective_after = phi;
     report.train_after = max_errors(train_, states_);
@@ -253,6 +280,16 @@ class ClosedLoopFit {
     }
     for (double& v : m) v /= static_cast<double>(std::max<std::size_t>(n, 1));
     return m;
+  }
+  /// mean_{s,b} (ω_b e_{s,b})² over the validation samples (the biomarker term of Φ alone).
+  double validation_objective(const std::vector<CycleState>& states) const {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t s : validation_) {
+      if (!states[s].ok) return std::numeric_limits<double>::infinity();
+      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) sum += std::pow(omega(b) * error(states[s], s, b), 2), ++n;
+    }
+    return n == 0 ? 0.0 : sum / static_cast<double>(n);
   }
   /// The teacher-forced weight of a chamber's squared P̄ error: ν / (steps · samples).
   double tf_scale(std::size_t c) const {

@@ -54,11 +54,17 @@ struct ClosedLoopFitOptions {
   /// Fit the validation split's samples too (they served the earlier stages' early stopping); the
   /// held-out test dataset stays the check. false: the validation samples are only reported.
   bool include_validation = false;
+  /// Keep the weights of the iteration (0 = the start) with the lowest biomarker objective of the
+  /// validation samples (needs them out of the fit: include_validation false).
+  bool early_stopping = false;
   std::string checkpoint_path;               ///< the model is written here after each accepted step ("" = not)
 };
 
 struct ClosedLoopFitReport {
   int accepted_steps = 0;
+  int best_iteration = 0;  ///< with early_stopping: the iteration kept (0: the start)
+  /// With early_stopping: the validation objective at the start and after each accepted iteration.
+  std::vector<double> validation_objectives;
   double objective_before = 0.0, objective_after = 0.0;
   /// max |e| per biomarker (options order) over the training / validation samples, before and after.
   std::vector<double> train_before, train_after, validation_before, validation_after;

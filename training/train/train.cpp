@@ -99,6 +99,11 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.closed_loop_fit_iterations = t["closed_loop_fit_iterations"].value_or(s.closed_loop_fit_iterations);
   s.closed_loop_fit_mse_weight = t["closed_loop_fit_mse_weight"].value_or(s.closed_loop_fit_mse_weight);
   s.closed_loop_fit_validation = t["closed_loop_fit_validation"].value_or(s.closed_loop_fit_validation);
+  s.closed_loop_fit_early_stopping = t["closed_loop_fit_early_stopping"].value_or(s.closed_loop_fit_early_stopping);
+  if (s.closed_loop_fit_early_stopping && s.closed_loop_fit_validation) {
+    throw InputError(label + ": [training] closed_loop_fit_early_stopping needs the validation samples out of the fit "
+                             "(closed_loop_fit_validation = false)");
+  }
   s.closed_loop_fit_layers = t["closed_loop_fit_layers"].value_or(s.closed_loop_fit_layers);
   s.closed_loop_fit_bias_weight = t["closed_loop_fit_bias_weight"].value_or(s.closed_loop_fit_bias_weight);
   assign_array(t["closed_loop_fit_chambers"].as_array(), s.closed_loop_fit_chambers, std::string());
@@ -775,6 +780,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     o.chambers = spec.closed_loop_fit_chambers;
     o.mse_weight = spec.closed_loop_fit_mse_weight;
     o.include_validation = spec.closed_loop_fit_validation;
+    o.early_stopping = spec.closed_loop_fit_early_stopping;
     o.layers = spec.closed_loop_fit_layers;
     o.bias_weight = spec.closed_loop_fit_bias_weight;
     if (!spec.closed_loop_fit_biomarker_weights.empty()) {

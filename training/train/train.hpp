@@ -124,7 +124,10 @@ struct TrainSpec {
   /// ω_b of the closed-loop fit by biomarker name ([training] closed_loop_fit_biomarker_weights =
   /// { Qmax_AV = 0.4, ... }; ClosedLoopFitOptions::biomarker_weights); a biomarker not named has 1.
   std::map<std::string, double> closed_loop_fit_biomarker_weights;
-  bool closed_loop_fit_validation = false;  ///< fit the validation samples too (ClosedLoopFitOptions::include_validation)
+  bool closed_loop_fit_validation = false;
+  /// Early stopping of the closed-loop fit on the validation samples (ClosedLoopFitOptions::
+  /// early_stopping; needs closed_loop_fit_validation = false).
+  bool closed_loop_fit_early_stopping = false;  ///< fit the validation samples too (ClosedLoopFitOptions::include_validation)
   int closed_loop_rounds = 0;
   int closed_loop_iterations = 100;
   /// A model file whose chamber weights start the fit (same chambers, inputs and layer shapes, e.g.
