@@ -7,7 +7,6 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 #include "apps/commands.hpp"
 #include "core/errors.hpp"
@@ -19,6 +18,7 @@
 #include "surrogate/calibrate.hpp"
 #include "surrogate/compare.hpp"
 #include "surrogate/emulator_run.hpp"
+#include "surrogate/query_parallel.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "surrogate/sensitivity.hpp"
 #include "training/train/train.hpp"
@@ -146,50 +146,20 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     std::vector<std::string> keys, labels;
     std::vector<std::vector<std::string>> rows;
     read_points(o.samples, keys, rows, labels);
-    std::vector<surrogate::QueryResult> results(rows.size());
-    std::vector<std::string> errors(rows.size());
-    const int threads = std::max(1, std::min<int>(o.threads, static_cast<int>(rows.size())));
+    const int threads = surrogate::query_threads(o.threads, rows.size());
     const auto t0 = std::chrono::steady_clock::now();
-    // Each thread takes an interleaved share of the samples and runs it in lockstep batches of
-    // eight (Emulator::query_batch). Every query starts from the case's initial state, so a row does
-    // not depend on the other rows or on --threads (a warm start from the previous query saved 7 % of
-    // the beats but moved a row by up to the limit-cycle tolerance's reach, 0.2 mL of EDV_LA).
-    auto work = [&](int tid) {
-      const surrogate::Emulator emulator(model, backend);
-      std::vector<std::size_t> share;
-      std::vector<std::vector<std::string>> sets;
-      for (std::size_t i = tid; i < rows.size(); i += threads) {
-        std::vector<std::string> ov = o.overrides;
-        for (std::size_t k = 0; k < keys.size(); ++k) ov.push_back(keys[k] + "=" + rows[i][k]);
-        share.push_back(i);
-        sets.push_back(std::move(ov));
-      }
-      std::vector<std::string> share_errors;
-      std::vector<surrogate::QueryResult> share_results = emulator.query_batch(sets, {}, false, share_errors);
-      for (std::size_t k = 0; k < share.size(); ++k) {
-        results[share[k]] = std::move(share_results[k]);
-        errors[share[k]] = std::move(share_errors[k]);
-      }
-    };
-    if (threads == 1) {
-      work(0);
-    } else {  // (a worker's exception, e.g. an InputError for a bad value, is rethrown after the join)
-      std::vector<std::exception_ptr> failure(threads);
-      std::vector<std::thread> pool;
-      for (int t = 0; t < threads; ++t) {
-        pool.emplace_back([&, t] {
-          try {
-            work(t);
-          } catch (...) {
-            failure[t] = std::current_exception();
-          }
-        });
-      }
-      for (auto& t : pool) t.join();
-      for (const auto& f : failure) {
-        if (f) std::rethrow_exception(f);
-      }
+    // Every query starts from the case's initial state, so a row does not depend on the other rows
+    // or on --threads (query_parallel.hpp; a warm start from the previous query saved 7 % of the
+    // beats but moved a row by up to the limit-cycle tolerance's reach, 0.2 mL of EDV_LA).
+    std::vector<std::vector<std::string>> sets;
+    for (const auto& row : rows) {
+      std::vector<std::string> ov = o.overrides;
+      for (std::size_t k = 0; k < keys.size(); ++k) ov.push_back(keys[k] + "=" + row[k]);
+      sets.push_back(std::move(ov));
     }
+    const surrogate::Emulator emulator(model, backend);
+    std::vector<std::string> errors;
+    const std::vector<surrogate::QueryResult> results = surrogate::query_in_parallel(emulator, sets, threads, errors);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<std::string> names;
     long beats = 0;
@@ -317,7 +287,7 @@ int emulator_sensitivity(const SensitivityCommandOptions& o, std::ostream& out, 
     surrogate::SensitivitySpec spec = surrogate::load_sensitivity_spec(o.design);
     if (o.bootstrap >= 0) spec.bootstrap = o.bootstrap;
     std::ostringstream quiet;
-    const auto r = surrogate::run_sensitivity(emulator, spec, o.quiet ? static_cast<std::ostream&>(quiet) : err);
+    const auto r = surrogate::run_sensitivity(emulator, spec, o.quiet ? static_cast<std::ostream&>(quiet) : err, o.threads);
     const std::string dir = default_out(o.out_dir, "sensitivity", o.design);
     make_directories(dir);
     write_file_atomic(dir + "/sobol.json", surrogate::sensitivity_json(r));

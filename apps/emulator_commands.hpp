@@ -22,7 +22,7 @@ struct QueryCommandOptions {
   std::string samples;  ///< CSV of points (header: keys; optional first column "sample")
   bool describe = false;
   std::string backend = "eigen";
-  int threads = 1;
+  int threads = 0;  ///< for --samples; 0: every hardware thread
   bool quiet = false;
 };
 int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream& err);
@@ -38,6 +38,7 @@ int emulator_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std:
 struct SensitivityCommandOptions {
   std::string model, design, out_dir;
   int bootstrap = 200;
+  int threads = 0;  ///< 0: every hardware thread
   bool quiet = false;
 };
 int emulator_sensitivity(const SensitivityCommandOptions& o, std::ostream& out, std::ostream& err);

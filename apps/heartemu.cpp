@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   query_cmd->add_option("--samples", query_opt.samples, "CSV of points (header: keys): one row of biomarkers per sample");
   query_cmd->add_flag("--describe", query_opt.describe, "Print the model's inputs and emulated case as JSON");
   query_cmd->add_option("--backend", query_opt.backend, "Network evaluation: eigen (default) or torch");
-  query_cmd->add_option("--threads", query_opt.threads, "Threads for --samples (default 1)");
+  query_cmd->add_option("--threads", query_opt.threads, "Threads for --samples (default 0: every hardware thread)")->check(CLI::NonNegativeNumber);
   query_cmd->add_flag("--quiet,-q", query_opt.quiet, "Print nothing on success");
   app::CalibrateCommandOptions calibrate_opt;
   auto* calibrate_cmd = cli.add_subcommand("calibrate", "Fit emulator inputs to biomarker targets (Nelder-Mead, multi-start)");
@@ -126,6 +126,8 @@ int main(int argc, char** argv) {
   sensitivity_cmd->add_option("design", sensitivity_opt.design, "Parameter box (TOML)")->required();
   sensitivity_cmd->add_option("--out", sensitivity_opt.out_dir, "Output directory (default out/sensitivity_<design>)");
   sensitivity_cmd->add_option("--bootstrap", sensitivity_opt.bootstrap, "Bootstrap resamples (default: the design's, 200)");
+  sensitivity_cmd->add_option("--threads", sensitivity_opt.threads, "Threads (default 0: every hardware thread)")
+      ->check(CLI::NonNegativeNumber);
   sensitivity_cmd->add_flag("--quiet,-q", sensitivity_opt.quiet, "Print nothing on success");
   app::CompareCommandOptions compare_opt;
   auto* compare_cmd = cli.add_subcommand("compare", "Errors of run A against run B, or of a model against a dataset");

@@ -31,7 +31,7 @@ std::unique_ptr<LatentRate> make_latent_rate(const ChamberNet& net, Backend back
   return std::make_unique<ExportedLatentRate>(net);
 }
 
-Emulator::Emulator(EmulatorModel model, Backend backend) : model_(std::move(model)) {
+Emulator::Emulator(EmulatorModel model, Backend backend) : model_(std::move(model)), backend_(backend) {
   for (const auto& c : model_.chambers) rates_.push_back(make_latent_rate(c, backend));
 }
 Emulator::~Emulator() = default;

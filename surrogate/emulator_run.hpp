@@ -81,6 +81,7 @@ class Emulator {
   ~Emulator();
   Emulator(Emulator&&) noexcept;
   const EmulatorModel& model() const { return model_; }
+  Backend backend() const { return backend_; }
   /// Runs the emulated case with `overrides` ("key=value"). InputError for a bad key or value,
   /// SolverError when the state stops being finite.
   QueryResult query(const std::vector<std::string>& overrides, const QueryOptions& options = {}) const;
@@ -98,6 +99,7 @@ class Emulator {
   /// Runs a lane alone to its end.
   void run(QueryLane& lane) const;
   EmulatorModel model_;
+  Backend backend_ = Backend::eigen;
   std::vector<std::unique_ptr<LatentRate>> rates_;
 };
 

@@ -13,6 +13,7 @@
 #include "core/text_file.hpp"
 #include "core/text_format.hpp"
 #include "surrogate/compare.hpp"
+#include "surrogate/query_parallel.hpp"
 
 namespace heartemu::surrogate {
 
@@ -59,7 +60,8 @@ SensitivitySpec load_sensitivity_spec(const std::string& path) {
   return parse_sensitivity_spec(read_text_file(path), path);
 }
 
-SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpec& spec, std::ostream& progress) {
+SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpec& spec, std::ostream& progress,
+                                  int threads) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t d = spec.parameters.size(), n = spec.samples;
   SensitivityResult r;
@@ -77,7 +79,7 @@ SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpe
     }
     sets.push_back(std::move(o));
   }
-  // In lockstep batches (Emulator::query_batch), 400 queries per progress line. Each query starts from
+  // In lockstep batches on `threads` threads (query_in_parallel), 400 queries per progress line. Each query starts from
   // the case's initial state, so an index does not depend on the order of the queries (warm starts
   // saved 7 % of the beats but moved low-variance biomarkers by up to 7 % of their spread).
   constexpr std::size_t kChunk = 400;
@@ -85,7 +87,7 @@ SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpe
     const std::size_t end = std::min(sets.size(), begin + kChunk);
     const std::vector<std::vector<std::string>> chunk(sets.begin() + begin, sets.begin() + end);
     std::vector<std::string> errors;
-    const std::vector<QueryResult> results = emulator.query_batch(chunk, {}, false, errors);
+    const std::vector<QueryResult> results = query_in_parallel(emulator, chunk, threads, errors);
     for (std::size_t k = 0; k < results.size(); ++k) {
       if (!errors[k].empty()) throw SolverError("sensitivity: query " + std::to_string(begin + k + 1) + ": " + errors[k]);
       for (const auto& [name, v] : results[k].biomarkers) values[name].push_back(v);

@@ -41,7 +41,10 @@ struct SensitivityResult {
   double wall_seconds = 0.0;
 };
 
-SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpec& spec, std::ostream& progress);
+/// The queries run on `threads` threads (query_parallel.hpp; 0: every hardware thread); the indices
+/// do not depend on it beyond the lockstep Newton tolerance.
+SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpec& spec, std::ostream& progress,
+                                  int threads = 1);
 /// sobol.json: {"parameters": [...], "queries": n, "indices": {biomarker: {key: {S1, S1_low, ...}}}}
 std::string sensitivity_json(const SensitivityResult& r);
 /// The report: one bar plot (S1 and ST with their intervals) per key biomarker.

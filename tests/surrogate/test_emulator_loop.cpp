@@ -6,8 +6,10 @@
 
 #include <cmath>
 
+#include "core/errors.hpp"
 #include "surrogate/emulator_loop.hpp"
 #include "surrogate/emulator_run.hpp"
+#include "surrogate/query_parallel.hpp"
 
 using namespace heartemu;
 using namespace heartemu::surrogate;
@@ -80,6 +82,30 @@ TEST(EmulatorLoop, ShippedModelQueryEqualsTheGenericStepper) {
     // Fewer Newton iterations per step (measured ~2 vs ~5).
     EXPECT_LT(static_cast<double>(a.newton_iterations) / a.steps, 0.6 * static_cast<double>(b.newton_iterations) / b.steps);
   }
+}
+
+// Queries on three threads (query_parallel.hpp): each result equals the one-thread result to the
+// lockstep Newton tolerance, whatever the threads' shares; a bad value is an InputError.
+TEST(EmulatorLoop, ParallelQueriesEqualOneThread) {
+  const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
+  std::vector<std::vector<std::string>> sets;
+  for (int i = 0; i < 10; ++i) sets.push_back({"lumped.rdq20.Koff=" + std::to_string(3.4 + 0.15 * i)});
+  EXPECT_EQ(query_threads(3, sets.size()), 3);
+  EXPECT_EQ(query_threads(64, 2), 2);
+  EXPECT_GE(query_threads(0, sets.size()), 1);
+  std::vector<std::string> one_errors, three_errors;
+  const auto one = query_in_parallel(e, sets, 1, one_errors);
+  const auto three = query_in_parallel(e, sets, 3, three_errors);
+  ASSERT_EQ(three.size(), sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    ASSERT_TRUE(one_errors[i].empty() && three_errors[i].empty()) << one_errors[i] << three_errors[i];
+    EXPECT_EQ(three[i].beats, one[i].beats) << i;
+    for (const auto& [name, value] : one[i].biomarkers) {
+      EXPECT_NEAR(three[i].biomarkers.at(name), value, 1e-6 * std::max(1.0, std::abs(value))) << i << " " << name;
+    }
+  }
+  sets[7] = {"lumped.rdq20.Koff=-1"};
+  EXPECT_THROW(query_in_parallel(e, sets, 3, three_errors), InputError);
 }
 
 // The lockstep batch (eight lanes, refilled as queries finish) gives each query the result of the
