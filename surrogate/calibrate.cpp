@@ -148,15 +148,24 @@ CalibrationResult calibrate(const Emulator& emulator, const CalibrationSpec& spe
   const auto start = std::chrono::steady_clock::now();
   const EmulatorModel& m = emulator.model();
   std::vector<const ModelInput*> params;
+  // The free inputs: those with a training range (a key the design held fixed, such as
+  // lumped.LV_segments or the atrial timings, has min = max and stays at its value).
   if (spec.parameters.empty()) {
-    for (const auto& in : m.inputs) params.push_back(&in);
+    for (const auto& in : m.inputs) {
+      if (in.max > in.min) params.push_back(&in);
+    }
   } else {
     for (const auto& k : spec.parameters) {
       const ModelInput* in = m.input(k);
       if (!in) throw InputError("calibrate: " + k + " is not an input of emulator " + m.name);
+      if (!(in->max > in->min)) {
+        throw InputError("calibrate: " + k + " has no training range (held at " + format_number(in->min) +
+                         " in training): nothing to calibrate");
+      }
       params.push_back(in);
     }
   }
+  if (params.empty()) throw InputError("calibrate: emulator " + m.name + " has no input with a training range");
   const std::size_t d = params.size();
   auto overrides_at = [&](const std::vector<double>& x) {
     std::vector<std::string> o = spec.fixed;

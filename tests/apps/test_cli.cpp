@@ -229,4 +229,22 @@ TEST_F(Cli, QuerySamplesRowsEqualSingleQueries) {
   EXPECT_NE(e.err.find("lumped.rdq20.Koff"), std::string::npos) << e.err;
 }
 
+// `calibrate` with the shipped model and targets, as the docs give it: exit 0, and only the inputs
+// with a training range are calibrated (lumped.LV_segments and the atrial timings, held fixed in
+// training, stay out; they once made it fail with "lumped.LV_segments=4.0: expected an integer").
+TEST_F(Cli, CalibrateTheShippedModelToThePhysiologicalTargets) {
+  const std::string src = std::string(HEARTEMU_SOURCE_DIR);
+  const fs::path out = dir_ / "calibrate";
+  const Result r = heartemu("calibrate " + src + "/models/lumped_emulator.json " + src +
+                            "/cases/targets/physiological.toml --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out / "calibration.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto parameters = json.substr(json.find("\"parameters\""), json.find("\"overrides\"") - json.find("\"parameters\""));
+  EXPECT_NE(parameters.find("lumped.rdq20.Koff"), std::string::npos) << json;
+  EXPECT_EQ(parameters.find("lumped.LV_segments"), std::string::npos) << json;
+  EXPECT_EQ(parameters.find("lumped.t_LA"), std::string::npos) << json;
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+}
+
 }  // namespace
