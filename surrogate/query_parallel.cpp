@@ -7,9 +7,8 @@
 namespace heartemu::surrogate {
 
 int query_threads(int requested, std::size_t queries) {
-  int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-  n = std::min<long long>(std::max(n, 1), static_cast<long long>(std::max<std::size_t>(queries, 1)));
-  return n;
+  const int wanted = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
+  return static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(wanted, 1)), std::max<std::size_t>(queries, 1)));
 }
 
 std::vector<QueryResult> query_in_parallel(const Emulator& emulator, const std::vector<std::vector<std::string>>& overrides,

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -152,10 +152,13 @@ class ClosedLoopFit {
     // Early stopping (ClosedLoopFitOptions::early_stopping): the weights of the iteration whose
     // validation samples have the lowest biomarker objective.
     const bool early = o_.early_stopping && !validation_.empty();
-    double best_validation = validation_objective(states_);
-    surrogate::EmulatorModel best_model = set_.model;
-    std::vector<CycleState> best_states = states_;
+    double best_validation = 0.0;
+    surrogate::EmulatorModel best_model;
+    std::vector<CycleState> best_states;
     if (early) {
+      best_validation = validation_objective(states_);
+      best_model = set_.model;
+      best_states = states_;
       report.validation_objectives.push_back(best_validation);
       progress_ << "train: closed-loop fit: validation objective " << format_number(best_validation) << " at the start\n";
     }

@@ -110,11 +110,11 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   if (const auto node = t["closed_loop_fit_biomarker_weights"]; node) {
     const toml::table* weights = node.as_table();
     if (!weights) throw InputError(label + ": [training] closed_loop_fit_biomarker_weights must be a table { name = weight }");
+    const std::vector<std::string> fitted = ClosedLoopFitOptions{}.biomarkers;
     for (const auto& [name, value] : *weights) {
       const auto w = value.value<double>();
       const std::string key(name.str());
-      const ClosedLoopFitOptions defaults;
-      if (std::find(defaults.biomarkers.begin(), defaults.biomarkers.end(), key) == defaults.biomarkers.end()) {
+      if (std::find(fitted.begin(), fitted.end(), key) == fitted.end()) {
         throw InputError(label + ": [training] closed_loop_fit_biomarker_weights: " + key +
                          " is not a biomarker of the closed-loop fit (EDV, ESV, pmax of LV and RV, Qmax_AV, Qmax_PV)");
       }
