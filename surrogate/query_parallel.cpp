@@ -1,8 +1,10 @@
 #include "surrogate/query_parallel.hpp"
 
 #include <algorithm>
-#include <exception>
+#include <memory>
 #include <thread>
+
+#include "core/parallel_for.hpp"
 
 namespace heartemu::surrogate {
 
@@ -16,10 +18,10 @@ std::vector<QueryResult> query_in_parallel(const Emulator& emulator, const std::
   const int n = query_threads(threads, overrides.size());
   std::vector<QueryResult> results(overrides.size());
   errors.assign(overrides.size(), "");
-  auto work = [&](int tid, const Emulator& e) {
+  auto work = [&](int share_index, const Emulator& e) {  // queries share_index, share_index + n, ...
     std::vector<std::size_t> share;
     std::vector<std::vector<std::string>> sets;
-    for (std::size_t i = static_cast<std::size_t>(tid); i < overrides.size(); i += static_cast<std::size_t>(n)) {
+    for (std::size_t i = static_cast<std::size_t>(share_index); i < overrides.size(); i += static_cast<std::size_t>(n)) {
       share.push_back(i);
       sets.push_back(overrides[i]);
     }
@@ -30,30 +32,14 @@ std::vector<QueryResult> query_in_parallel(const Emulator& emulator, const std::
       errors[share[k]] = std::move(share_errors[k]);
     }
   };
-  if (n == 1) {
-    work(0, emulator);
-    return results;
-  }
-  std::vector<std::exception_ptr> failure(n);
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n; ++t) {
-    pool.emplace_back([&, t] {
-      try {
-        if (t == 0) {
-          work(0, emulator);
-        } else {
-          const Emulator own(emulator.model(), emulator.backend());
-          work(t, own);
-        }
-      } catch (...) {
-        failure[t] = std::current_exception();
-      }
-    });
-  }
-  for (auto& t : pool) t.join();
-  for (const auto& f : failure) {
-    if (f) std::rethrow_exception(f);
-  }
+  // Thread 0 answers with `emulator`, every other thread with an Emulator of its own.
+  std::vector<std::unique_ptr<Emulator>> own(static_cast<std::size_t>(n));
+  parallel_for(
+      static_cast<std::size_t>(n), n,
+      [&](int t) {
+        if (t > 0) own[t] = std::make_unique<Emulator>(emulator.model(), emulator.backend());
+      },
+      [&](int t, std::size_t share) { work(static_cast<int>(share), t > 0 ? *own[t] : emulator); });
   return results;
 }
 
