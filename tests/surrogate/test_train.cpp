@@ -168,6 +168,38 @@ TEST(Train, RegulatoryUnitResponseReproducesTheFomPermissivity) {
   }
 }
 
+// At the shipped emulator step (2.5 ms) the response in 1 ms-or-finer substeps (as the augmentation
+// computes it) stays near the FOM's permissivity (BDF2 at 1 ms); one BDF2 step of 2.5 ms is further off.
+TEST(Train, RegulatoryUnitResponseInSubstepsAtACoarseStep) {
+  const auto sample = training::read_sample(dataset() + "/samples/sample_000000.h5", true);
+  const auto model = surrogate::synthetic::synthetic_model();
+  const auto ec = surrogate::emulated_case(model, sample.record.overrides);
+  const auto& t = sample.series.column("t");
+  const double dt = 2.5e-3;
+  const int steps = static_cast<int>(std::lround(0.8 / dt));
+  auto at = [&](const std::vector<double>& y, double tk) {
+    const auto i = std::min<std::size_t>(static_cast<std::size_t>(tk / 1e-3), t.size() - 2);
+    const double w = (tk - t[i]) / (t[i + 1] - t[i]);
+    return (1.0 - w) * y[i] + w * y[i + 1];
+  };
+  for (std::size_t c = 0; c < 2; ++c) {  // the ventricles
+    const std::string X = model.chambers[c].name;
+    std::vector<double> lambda, P;
+    for (int k = 0; k < steps; ++k) {
+      lambda.push_back(lumped::fibre_stretch(at(sample.series.column("V_" + X), k * dt), ec.walls[c].geometry));
+      P.push_back(at(sample.series.column("P_" + X), k * dt));
+    }
+    double worst[2] = {0.0, 0.0};
+    for (int j = 0; j < 2; ++j) {
+      const auto R = training::ru_permissivity(ec.walls[c], ec.queries[c], lambda, dt, 3, j == 0 ? 1 : 3);
+      for (int k = 0; k < steps; ++k) worst[j] = std::max(worst[j], std::abs(R[k] - P[k]));
+    }
+    std::printf("%s at 2.5 ms: max |P_RU - P_FOM| one step %.2e, 3 substeps %.2e\n", X.c_str(), worst[0], worst[1]);
+    EXPECT_LT(worst[1], 3e-4) << X;  // measured 8.5e-5 (LV), 1.4e-4 (RV); one step 5.3e-4, 8.6e-4
+    EXPECT_LT(worst[1], 0.5 * worst[0]) << X;
+  }
+}
+
 TEST(Train, AugmentationAddsTrainingTrajectoriesOnly) {
   auto spec = training::parse_train_spec(kSpec, "toy.toml");
   spec.augment = 1;
@@ -183,6 +215,50 @@ TEST(Train, AugmentationAddsTrainingTrajectoriesOnly) {
       EXPECT_LE(v, 1.0);
     }
   }
+}
+
+// augment_keys redraws only the named keys (the toy dataset varies R_AR_SYS and C_AR_SYS, so those
+// are the keys it can redraw); augment_stage = "closed_loop_fit" adds nothing at build time, and
+// augment_training_set then appends the trajectories to the training split; bad keys and stages
+// are input errors.
+TEST(Train, AugmentKeysAndStage) {
+  auto spec = training::parse_train_spec(std::string(kSpec) +
+                                             "augment = 1\naugment_stretch = 0.0\naugment_shift = 0.0\n"
+                                             "augment_keys = [\"circulation.R_AR_SYS\"]\naugment_stage = \"closed_loop_fit\"\n",
+                                         "toy.toml");
+  ASSERT_EQ(spec.augment_keys.size(), 1u);
+  auto set = training::build_training_set(spec, dataset());
+  ASSERT_EQ(set.split.size(), 4u);  // nothing added yet
+  ASSERT_EQ(set.stretch.size(), set.chambers.size());
+  EXPECT_EQ(training::augment_training_set(spec, set), 3);  // one per training sample
+  ASSERT_EQ(set.split.size(), 7u);
+  for (std::size_t s = 4; s < 7; ++s) {
+    EXPECT_EQ(set.split[s], 0);
+    EXPECT_EQ(set.sample_index[s], -1);
+    ASSERT_FALSE(set.overrides[s].empty());
+    EXPECT_EQ(set.overrides[s].back().rfind("circulation.R_AR_SYS=", 0), 0u) << set.overrides[s].back();
+    std::size_t base = 0;
+    while (base < 4 && !(set.split[base] == 0 && set.overrides[base].size() + 1 == set.overrides[s].size() &&
+                         std::equal(set.overrides[base].begin(), set.overrides[base].end(), set.overrides[s].begin()))) {
+      ++base;
+    }
+    ASSERT_LT(base, 4u) << "an augmented entry is its sample's overrides plus the one redrawn key";
+    // The stretch history is the sample's own (scale 1, shift 0) and the load is no RU input: the
+    // network inputs are the sample's, the target the RU's response to them (the FOM's to 2e-4, the
+    // RU-response test above).
+    for (const auto& tr : set.chambers) {
+      ASSERT_EQ(tr.target.size(), 7u * tr.steps);
+      const auto n = static_cast<std::ptrdiff_t>(tr.steps) * tr.features;
+      EXPECT_TRUE(std::equal(tr.exogenous.begin() + s * n, tr.exogenous.begin() + (s + 1) * n, tr.exogenous.begin() + base * n));
+      double worst = 0.0;
+      for (int k = 0; k < tr.steps; ++k) worst = std::max(worst, std::abs(tr.target[s * tr.steps + k] - tr.target[base * tr.steps + k]));
+      EXPECT_LT(worst, 2e-4);
+    }
+  }
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "augment_stage = \"later\"\n", "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "augment_shift = -0.1\n", "toy.toml"), heartemu::InputError);
+  auto bad = training::parse_train_spec(std::string(kSpec) + "augment = 1\naugment_keys = [\"lumped.rdq20.a_XB\"]\n", "toy.toml");
+  EXPECT_THROW(training::build_training_set(bad, dataset()), heartemu::InputError);  // not varied by the toy dataset
 }
 
 TEST(Train, ClosedLoopRoundsContinueTheFitOnTheEmulatorsOwnTrajectories) {

@@ -104,6 +104,7 @@ class ClosedLoopFit {
       }
     }
     for (std::size_t s = 0; s < set.split.size(); ++s) {
+      if (set.sample_index[s] < 0 && set.split[s] == 0) added_.push_back(s);  // teacher-forced term only
       if (set.sample_index[s] < 0 || set.split[s] == 2) continue;
       if (std::find(set.not_periodic.begin(), set.not_periodic.end(), set.sample_index[s]) != set.not_periodic.end()) continue;
       (set.split[s] == 0 || o.include_validation ? train_ : validation_).push_back(s);
@@ -294,9 +295,16 @@ class ClosedLoopFit {
     }
     return n == 0 ? 0.0 : sum / static_cast<double>(n);
   }
-  /// The teacher-forced weight of a chamber's squared P̄ error: ν / (steps · samples).
+  /// The trajectories of the teacher-forced term: the fitted samples' and the added ones of the
+  /// training split (RU-augmented or closed-loop rounds, train.hpp), which have no biomarkers.
+  std::vector<std::size_t> teacher_forced_trajectories() const {
+    std::vector<std::size_t> all = train_;
+    all.insert(all.end(), added_.begin(), added_.end());
+    return all;
+  }
+  /// The teacher-forced weight of a chamber's squared P̄ error: ν / (steps · trajectories).
   double tf_scale(std::size_t c) const {
-    return o_.mse_weight / static_cast<double>(set_.chambers[c].steps * train_.size());
+    return o_.mse_weight / static_cast<double>(set_.chambers[c].steps * (train_.size() + added_.size()));
   }
   double objective(const surrogate::EmulatorModel& model, const std::vector<CycleState>& states) const {
     double phi = 0.0;
@@ -310,7 +318,7 @@ class ClosedLoopFit {
     }
     for (std::size_t c : fit_chambers_) {
       double sum = 0.0;
-      for (std::size_t s : train_) {
+      for (std::size_t s : teacher_forced_trajectories()) {
         for (double d : teacher_forced_error(model.chambers[c], set_.chambers[c], s, o_.warmup_beats, set_.model.dt)) sum += d * d;
       }
       phi += tf_scale(c) * sum;
@@ -453,15 +461,17 @@ class ClosedLoopFit {
       }
       const double rt = std::sqrt(tf_scale(c));
       const int steps = set_.chambers[c].steps;
-      std::vector<Eigen::MatrixXd> Jc(ns, Eigen::MatrixXd(steps, static_cast<Eigen::Index>(cols.size())));
-      std::vector<Eigen::VectorXd> Rc(ns);
+      const std::vector<std::size_t> teacher = teacher_forced_trajectories();
+      const std::size_t nt = teacher.size();
+      std::vector<Eigen::MatrixXd> Jc(nt, Eigen::MatrixXd(steps, static_cast<Eigen::Index>(cols.size())));
+      std::vector<Eigen::VectorXd> Rc(nt);
       parallel_for(
           cols.size() + 1, o_.threads, [](int) {},
           [&](int, std::size_t k) {
             surrogate::ChamberNet net = set_.model.chambers[c];
             if (k < cols.size()) weight(net, weights_[cols[k]]) += o_.weight_step;
-            for (std::size_t i = 0; i < ns; ++i) {
-              const auto d = teacher_forced_error(net, set_.chambers[c], train_[i], o_.warmup_beats, set_.model.dt);
+            for (std::size_t i = 0; i < nt; ++i) {
+              const auto d = teacher_forced_error(net, set_.chambers[c], teacher[i], o_.warmup_beats, set_.model.dt);
               const Eigen::Map<const Eigen::VectorXd> dv(d.data(), steps);
               if (k < cols.size()) {
                 Jc[i].col(static_cast<Eigen::Index>(k)) = rt * dv / o_.weight_step;
@@ -470,7 +480,7 @@ class ClosedLoopFit {
               }
             }
           });
-      for (std::size_t i = 0; i < ns; ++i) {
+      for (std::size_t i = 0; i < nt; ++i) {
         for (Eigen::Index k = 0; k < Jc[i].cols(); ++k) Jc[i].col(k) -= Rc[i] / o_.weight_step;
         const Eigen::MatrixXd JtJ = Jc[i].transpose() * Jc[i];
         const Eigen::VectorXd JtR = Jc[i].transpose() * Rc[i];
@@ -505,6 +515,7 @@ class ClosedLoopFit {
   std::vector<std::size_t> fit_chambers_;
   std::vector<Weight> weights_;
   std::vector<std::size_t> train_, validation_;
+  std::vector<std::size_t> added_;  ///< added trajectories of the training split (teacher-forced term only)
   std::vector<CycleState> states_;  ///< per set sample
   std::map<std::size_t, std::vector<double>> volume_gradients_;  ///< per set sample (volume_gradient)
 };

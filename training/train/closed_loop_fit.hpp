@@ -6,7 +6,9 @@
 /// at the emulator's limit cycle — plus ν times the teacher-forced squared error of P̄ (which keeps
 /// the network's trajectory close to the RU's):
 ///   Φ(w) = mean_{s,b} (ω_b e_{s,b}(w))² + ν Σ_c mean_{s,t} δ_{c,s}(t; w)² [+ κ Σ_b (ω_b mean_s e_{s,b})²],
-/// ω_b a weight per biomarker (ClosedLoopFitOptions::biomarker_weights; 1 by default).
+/// ω_b a weight per biomarker (ClosedLoopFitOptions::biomarker_weights; 1 by default). The mean of the
+/// teacher-forced term runs over the fitted samples and the added trajectories of the training split
+/// (RU-augmented or closed-loop rounds, train.hpp), which have no biomarkers of their own.
 /// The first term holds each biomarker's offset over the samples only as much as the teacher-forced
 /// term lets it; κ weighs that offset on its own (ClosedLoopFitOptions::bias_weight).
 /// The biomarker term of the loss (permissivity_sensitivity.hpp) is a linear model of e in the

@@ -14,8 +14,10 @@
 namespace heartemu::training {
 
 /// P̄ at t = k dt, k = 0..steps-1, of the last of `beats` beats; λ[k] the stretch at t = k dt of every
-/// beat. The segments start at the RDQ20 steady state at t = 0 and λ[0].
+/// beat. The segments start at the RDQ20 steady state at t = 0 and λ[0]. With substeps > 1 each step
+/// is taken in that many BDF2 steps, λ linear in between (the FOM's RU step is lumped.dt, 1 ms: at a
+/// coarser emulator step a response at dt alone is less accurate and its Newton may fail).
 std::vector<double> ru_permissivity(const surrogate::ChamberWall& wall, const surrogate::ChamberQuery& query,
-                                    const std::vector<double>& lambda, double dt, int beats);
+                                    const std::vector<double>& lambda, double dt, int beats, int substeps = 1);
 
 }  // namespace heartemu::training

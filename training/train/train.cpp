@@ -86,6 +86,15 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.threads = t["threads"].value_or(s.threads);
   s.augment = t["augment"].value_or(s.augment);
   s.augment_stretch = t["augment_stretch"].value_or(s.augment_stretch);
+  s.augment_shift = t["augment_shift"].value_or(s.augment_shift);
+  assign_array(t["augment_keys"].as_array(), s.augment_keys, std::string());
+  s.augment_stage = t["augment_stage"].value_or(s.augment_stage);
+  if (s.augment_stage != "fit" && s.augment_stage != "closed_loop_fit") {
+    throw InputError(label + ": [training] augment_stage must be \"fit\" or \"closed_loop_fit\" (got \"" + s.augment_stage + "\")");
+  }
+  if (s.augment < 0 || !(s.augment_stretch >= 0.0) || !(s.augment_shift >= 0.0)) {
+    throw InputError(label + ": [training] augment, augment_stretch and augment_shift must be >= 0");
+  }
   s.relative_floor = t["relative_floor"].value_or(s.relative_floor);
   s.relative_iterations = t["relative_iterations"].value_or(s.relative_iterations);
   s.biomarker_weight = t["biomarker_weight"].value_or(s.biomarker_weight);
@@ -180,7 +189,9 @@ namespace {
 /// the network inputs and, as target, the FOM RU's response to it (ru_response.hpp).
 void append_ru_trajectory(ChamberTrajectories& tr, const surrogate::ChamberNet& net, const surrogate::EmulatedCase& ec,
                           std::size_t c, const std::vector<double>& lambda, double dt, double T) {
-  const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], lambda, dt, 3);
+  // Substeps of at most the FOM's 1 ms RU step (ru_response.hpp).
+  const int substeps = std::max(1, static_cast<int>(std::ceil(dt / 1e-3 - 1e-9)));
+  const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], lambda, dt, 3, substeps);
   std::vector<double> u(net.input_size());
   for (std::size_t k = 0; k < lambda.size(); ++k) {
     surrogate::chamber_inputs(net, ec.queries[c], static_cast<double>(k) * dt, T, lambda[k], u.data());
@@ -197,25 +208,39 @@ void append_added_entry(TrainingSet& set, int split, const std::vector<std::stri
   set.biomarkers.emplace_back();
 }
 
-/// Appends spec.augment RU-response trajectories per training sample (train.hpp, ru_response.hpp).
-void augment_training_set(const TrainSpec& spec, TrainingSet& set,
-                          const std::vector<std::vector<std::vector<double>>>& lambdas, double T) {
-  if (spec.augment <= 0) return;
+}  // namespace
+
+int augment_training_set(const TrainSpec& spec, TrainingSet& set) {
+  if (spec.augment <= 0) return 0;
   const surrogate::EmulatorModel& m = set.model;
+  const auto& lambdas = set.stretch;
+  const double T = set.beat_period;
   std::vector<std::size_t> train;
   for (std::size_t s = 0; s < set.split.size(); ++s) {
-    if (set.split[s] == 0) train.push_back(s);
+    if (set.split[s] == 0 && set.sample_index[s] >= 0) train.push_back(s);
   }
+  for (const auto& key : spec.augment_keys) {
+    const auto in = std::find_if(m.inputs.begin(), m.inputs.end(), [&](const auto& i) { return i.key == key; });
+    if (in == m.inputs.end() || !(in->max > in->min)) {
+      throw InputError("train: augment_keys: " + key + " is not an input the training design varies");
+    }
+  }
+  auto redrawn = [&](const surrogate::ModelInput& in) {
+    if (!spec.augment_keys.empty()) {
+      return std::find(spec.augment_keys.begin(), spec.augment_keys.end(), in.key) != spec.augment_keys.end();
+    }
+    // The inputs the RU respond to: the learned keys and the RDQ20 keys (Kd0), not a_XB.
+    const bool ru_key = in.learned || (in.key.rfind("lumped.rdq20.", 0) == 0 && in.key != "lumped.rdq20.a_XB");
+    return ru_key && in.max > in.min && in.key != "lumped.LV_segments";
+  };
   std::mt19937_64 rng(spec.seed ^ 0x5eedULL);
   std::uniform_real_distribution<double> U(0.0, 1.0);
+  int added = 0;
   for (std::size_t s : train) {
     for (int a = 0; a < spec.augment; ++a) {
-      // Redraw the inputs the RU respond to: the learned keys and the RDQ20 keys (Kd0), not a_XB.
       std::vector<std::string> overrides = set.overrides[s];
       for (const auto& in : m.inputs) {
-        const bool ru_key = in.learned || (in.key.rfind("lumped.rdq20.", 0) == 0 && in.key != "lumped.rdq20.a_XB");
-        if (!ru_key || !(in.max > in.min) || in.key == "lumped.LV_segments") continue;
-        overrides.push_back(in.key + "=" + format_number_exact(in.min + U(rng) * (in.max - in.min)));
+        if (redrawn(in)) overrides.push_back(in.key + "=" + format_number_exact(in.min + U(rng) * (in.max - in.min)));
       }
       const surrogate::EmulatedCase ec = surrogate::emulated_case(m, overrides);
       for (std::size_t c = 0; c < m.chambers.size(); ++c) {
@@ -224,15 +249,20 @@ void augment_training_set(const TrainSpec& spec, TrainingSet& set,
         const std::vector<double>& l0 = lambdas[c][s];
         double mean = 0.0;
         for (double v : l0) mean += v / static_cast<double>(l0.size());
-        const double scale = 1.0 + spec.augment_stretch * (2.0 * U(rng) - 1.0), shift = 0.02 * (2.0 * U(rng) - 1.0);
+        const double scale = 1.0 + spec.augment_stretch * (2.0 * U(rng) - 1.0),
+                     shift = spec.augment_shift * (2.0 * U(rng) - 1.0);
         std::vector<double> l(l0.size());
         for (std::size_t k = 0; k < l.size(); ++k) l[k] = mean + scale * (l0[k] - mean) + shift;
         append_ru_trajectory(tr, net, ec, c, l, m.dt, T);
       }
       append_added_entry(set, 0, overrides);
+      ++added;
     }
   }
+  return added;
 }
+
+namespace {
 
 /// One closed-loop round's trajectories (TrainSpec::closed_loop_rounds): per training and validation sample, the
 /// emulator's own limit-cycle stretch history of each chamber and the FOM RU's response to it.
@@ -467,7 +497,9 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     set.chambers.push_back(std::move(tr));
     lambdas.push_back(std::move(lambda));
   }
-  augment_training_set(spec, set, lambdas, T);
+  set.stretch = std::move(lambdas);
+  set.beat_period = T;
+  if (spec.augment_stage == "fit") augment_training_set(spec, set);
   return set;
 }
 
@@ -774,6 +806,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     progress << "train: relative fine-tuning (floor " << format_number(spec.relative_floor) << ")\n";
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
   }
+  int closed_loop_augmented = 0;
   if (spec.closed_loop_fit_iterations > 0) {
     ClosedLoopFitOptions o;
     o.iterations = spec.closed_loop_fit_iterations;
@@ -795,6 +828,10 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     // The model as the earlier stages left it: other closed-loop settings can start from it
     // ([training] initial_weights, the earlier stages' iterations 0) instead of repeating them.
     surrogate::save_model(out_path + ".before_closed_loop", set.model);
+    if (spec.augment_stage == "closed_loop_fit" && spec.augment > 0) {
+      closed_loop_augmented = augment_training_set(spec, set);
+      progress << "train: " << closed_loop_augmented << " RU-augmented trajectories for the closed-loop fit's teacher-forced term\n";
+    }
     progress << "train: closed-loop fit (" << o.iterations << " Levenberg-Marquardt iterations; the model before it: "
              << out_path << ".before_closed_loop)\n";
     const ClosedLoopFitReport r = closed_loop_fit(set, o, progress);
@@ -824,7 +861,8 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   m.training = {{"spec", spec.spec_text},
                 {"seed", std::to_string(spec.seed)},
                 {"train_samples", std::to_string(counts[0] - augmented)},
-                {"augmented_trajectories", std::to_string(augmented)},
+                {"augmented_trajectories", std::to_string(augmented + closed_loop_augmented)},
+                {"augment_stage", spec.augment_stage},
                 {"closed_loop_rounds", std::to_string(spec.closed_loop_rounds)},
                 {"closed_loop_fit_iterations", std::to_string(spec.closed_loop_fit_iterations)},
                 // With it the validation errors below are of samples the closed-loop fit saw.
@@ -832,7 +870,8 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
                                             : spec.closed_loop_fit_validation ? "train+validation" : "train"},
                 {"biomarker_rounds", std::to_string(spec.biomarker_weight > 0.0 ? spec.biomarker_rounds : 0)},
                 {"closed_loop_trajectories",
-                 std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented)},
+                 std::to_string(std::count(set.sample_index.begin(), set.sample_index.end(), -1LL) - augmented -
+                                closed_loop_augmented)},
                 {"validation_samples", std::to_string(counts[1])},
                 {spec.include_not_periodic ? "included_not_periodic" : "left_out_not_periodic",
                  std::to_string(set.not_periodic.size())},

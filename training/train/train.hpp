@@ -61,6 +61,17 @@ struct TrainSpec {
   /// targets from the FOM's own RU. 0 = none.
   int augment = 0;
   double augment_stretch = 0.3;
+  double augment_shift = 0.02;     ///< b's bound [-] (augment_shift)
+  /// The keys redrawn (augment_keys); empty: every learned key and the RDQ20 keys other than a_XB
+  /// (Kd0 enters the calcium drive). The conduction keys shift the calcium against the stretch
+  /// history, which another timing would have changed too: redraw the RU's own rates only to stay
+  /// near stretch histories the loop visits.
+  std::vector<std::string> augment_keys;
+  /// When the augmented trajectories join the training split (augment_stage): "fit" (built with the
+  /// dataset's, every stage trains on them) or "closed_loop_fit" (added after the earlier stages, only
+  /// the closed-loop fit's teacher-forced term sees them: they hold the network to the RU between
+  /// the samples whose biomarkers it fits).
+  std::string augment_stage = "fit";
   /// Relative fine-tuning: after the fit on the mean squared error of P̄, continue it for
   /// relative_iterations Adam iterations on the squared error of (P̂ − P)/(P + relative_floor) (times
   /// relative_floor², so the numbers stay comparable), which weighs the relaxed phases (P̄ → 0), where a
@@ -165,7 +176,15 @@ struct TrainingSet {
   std::vector<std::map<std::string, double>> biomarkers;  ///< FOM biomarkers per sample
   std::vector<int> split;           ///< 0 train, 1 validation, 2 test
   std::vector<ChamberTrajectories> chambers;  ///< model.chambers order
+  /// The dataset samples' fibre stretch λ_f at t = k dt of the recorded beat, [chamber][sample][step]
+  /// (the augmentation's stretch histories).
+  std::vector<std::vector<std::vector<double>>> stretch;
+  double beat_period = 0.0;         ///< T_HB [s]
 };
+
+/// Appends spec.augment RU-response trajectories per dataset sample of the training split
+/// (TrainSpec::augment; ru_response.hpp), split 0, sample index -1. Returns how many.
+int augment_training_set(const TrainSpec& spec, TrainingSet& set);
 
 /// Reads the dataset's ok samples and builds the normalized trajectories. InputError when the
 /// dataset is unusable (no ok samples, missing series).
