@@ -4,13 +4,15 @@
 //                                      the 28 where the FOM reaches a limit cycle; limit_cycle = 1)
 //   models/lumped_emulator_live0d.csv  column E with R_AR_SYS or C_AR_SYS 20 % outside the training range
 //   models/lumped_emulator_confirm.csv a second held-out set (lumped_emulator_confirm.toml: the test box,
-//                                      another seed; 29 of 30 periodic), evaluated only with the shipped
-//                                      model after the held-out set had ranked the candidate fits
+//                                      another seed; 29 of 30 periodic)
+//   models/lumped_emulator_third.csv   a third (lumped_emulator_third.toml, seed 7005; 28 of 30 periodic),
+//                                      drawn in session 13 after the first two had ranked that session's
+//                                      candidate fits; evaluated with the candidate and the shipped model
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
 // STATUS: the format-2 model (learned RU permissivity, exact crossbridges, fitted with the biomarker
-// term, then the two-layer closed-loop fit) meets the live-0D limits and the held-out EDV, SV, pmax and
-// Qmax ones and ESV_RV, not yet ESV_LV (2.16 % and 2.45 % at worst on the two held-out sets;
-// docs/emulators.md §7): both held-out tests fail today, hence the label `slow`.
+// term, then the two-layer closed-loop fit) meets the live-0D limits and every limit on the second and
+// third held-out sets; on the first it misses ESV_LV at one point (2.05 %; docs/emulators.md §7), so
+// that test fails today, hence the label `slow`.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
 #include <gtest/gtest.h>
@@ -77,6 +79,13 @@ TEST(LumpedEmulator, SecondHeldOutSetWithinTheIssueLimits) {
   const Emulator e = shipped();
   const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_confirm.csv");
   ASSERT_GE(pairs.size(), 20u);  // 29 periodic of 30
+  check(compare_pairs(pairs), 0.02, 0.05);
+}
+
+TEST(LumpedEmulator, ThirdHeldOutSetWithinTheIssueLimits) {
+  const Emulator e = shipped();
+  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_third.csv");
+  ASSERT_GE(pairs.size(), 20u);  // 28 periodic of 30
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 

@@ -128,6 +128,30 @@ TEST(Rdq20Steady, OracleC_SaturatedTensionScalesWithSingleOverlap) {
   }
 }
 
+// The RU steady state depends on the calcium drive d = [Ca]/K_d(SL) alone: every calcium rate is
+// proportional to Koff (binding Koff·d, unbinding Koff or Koff/μ) and every tropomyosin rate to
+// Kbasic, so both cancel at equilibrium, and SL enters only through K_d. Hence the emulator's
+// networks (docs/emulators.md §1) learn from Koff and Kbasic only the kinetics, not the equilibrium,
+// and an "exact steady-state input" P_ss(d) would be a fixed function of the drive they already see.
+TEST(Rdq20Steady, SteadyPermissivityDependsOnTheCalciumDriveAlone) {
+  const Rdq20Parameters base = rdq20_human();
+  for (double d : {0.2, 0.5, 1.0, 2.0}) {
+    const double P0 = rdq20_raw_permissivity(rdq20_steady_state(d * rdq20_calcium_dissociation(2.2, base), 2.2, 0.0, base));
+    for (double koff : {0.5, 2.0}) {
+      for (double kbasic : {0.5, 2.0}) {
+        for (double SL : {1.9, 2.3}) {
+          Rdq20Parameters p = base;
+          p.Koff *= koff;
+          p.Kbasic *= kbasic;
+          const double P = rdq20_raw_permissivity(rdq20_steady_state(d * rdq20_calcium_dissociation(SL, p), SL, 0.0, p));
+          EXPECT_NEAR(P, P0, 1e-9) << "d " << d << " Koff x" << koff << " Kbasic x" << kbasic << " SL " << SL;
+        }
+      }
+    }
+    EXPECT_GT(P0, 0.0);
+  }
+}
+
 // (f): [Ca] = 10 µM, SL held at 2.2 µm for the RU and f_SO, v imposed; F0 = 120.010 kPa.
 TEST(Rdq20Steady, OracleF_ForceVelocity) {
   const Rdq20Parameters p = rdq20_human();
