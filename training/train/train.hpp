@@ -56,16 +56,16 @@ struct TrainSpec {
   double test_fraction = 0.0;
   int threads = 1;                 ///< chambers fitted in parallel (results do not depend on it)
   /// RU-response augmentation (ru_response.hpp): per training sample, this many extra trajectories
-  /// with the RU parameters and conduction keys redrawn in their training ranges and the stretch
-  /// history rescaled about its mean by (1 + a), a ∈ ±augment_stretch, and shifted by b ∈ ±0.02;
-  /// targets from the FOM's own RU. 0 = none.
+  /// with the augment_keys redrawn in their training ranges and the stretch history rescaled about
+  /// its mean by (1 + a), a ∈ ±augment_stretch, and shifted by b ∈ ±augment_shift; targets from the
+  /// FOM's own RU. 0 = none.
   int augment = 0;
   double augment_stretch = 0.3;
   double augment_shift = 0.02;     ///< b's bound [-] (augment_shift)
   /// The keys redrawn (augment_keys); empty: every learned key and the RDQ20 keys other than a_XB
-  /// (Kd0 enters the calcium drive). The conduction keys shift the calcium against the stretch
-  /// history, which another timing would have changed too: redraw the RU's own rates only to stay
-  /// near stretch histories the loop visits.
+  /// (Kd0 enters the calcium drive). Kd0 or a conduction key redrawn under a sample's stretch history
+  /// pairs it with a drive level or a calcium timing that the loop would have answered with another
+  /// stretch (docs/emulators.md §7 item 20: with Kd0 the LV got worse; Koff and Kbasic alone help the RV).
   std::vector<std::string> augment_keys;
   /// When the augmented trajectories join the training split (augment_stage): "fit" (built with the
   /// dataset's, every stage trains on them) or "closed_loop_fit" (added after the earlier stages, only
