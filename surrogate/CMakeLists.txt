@@ -20,6 +20,5 @@ heartemu_add_library(heartemu_train SOURCES
   ${PROJECT_SOURCE_DIR}/training/train/train.cpp ${PROJECT_SOURCE_DIR}/training/train/train_torch.cpp
   ${PROJECT_SOURCE_DIR}/training/train/ru_response.cpp ${PROJECT_SOURCE_DIR}/training/train/ru_oracle.cpp
   ${PROJECT_SOURCE_DIR}/training/train/permissivity_sensitivity.cpp ${PROJECT_SOURCE_DIR}/training/train/closed_loop_fit.cpp
-  ${PROJECT_SOURCE_DIR}/training/train/sample_parallel.cpp
   LINKS heartemu_surrogate heartemu_training heartemu::toml)
 target_link_libraries(heartemu_train PRIVATE heartemu::torch)

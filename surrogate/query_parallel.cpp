@@ -1,6 +1,7 @@
 #include "surrogate/query_parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
 #include <thread>
 
@@ -13,33 +14,43 @@ int query_threads(int requested, std::size_t queries) {
   return static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(wanted, 1)), std::max<std::size_t>(queries, 1)));
 }
 
+void for_each_with_emulator(const EmulatorModel& model, std::size_t n, int threads,
+                            const std::function<bool(const Emulator&, std::size_t)>& work, Backend backend) {
+  std::vector<std::unique_ptr<Emulator>> emulators(static_cast<std::size_t>(std::max(1, threads)));
+  std::atomic<bool> stop{false};
+  parallel_for(
+      n, threads, [&](int t) { emulators[t] = std::make_unique<Emulator>(model, backend); },
+      [&](int t, std::size_t i) {
+        if (!stop && !work(*emulators[t], i)) stop = true;
+      });
+}
+
 std::vector<QueryResult> query_in_parallel(const Emulator& emulator, const std::vector<std::vector<std::string>>& overrides,
                                            int threads, std::vector<std::string>& errors) {
   const int n = query_threads(threads, overrides.size());
   std::vector<QueryResult> results(overrides.size());
   errors.assign(overrides.size(), "");
-  auto work = [&](int share_index, const Emulator& e) {  // queries share_index, share_index + n, ...
+  // Share k: queries k, k + n, k + 2n, ... in lockstep batches.
+  auto run_share = [&](const Emulator& e, std::size_t k) {
     std::vector<std::size_t> share;
     std::vector<std::vector<std::string>> sets;
-    for (std::size_t i = static_cast<std::size_t>(share_index); i < overrides.size(); i += static_cast<std::size_t>(n)) {
+    for (std::size_t i = k; i < overrides.size(); i += static_cast<std::size_t>(n)) {
       share.push_back(i);
       sets.push_back(overrides[i]);
     }
     std::vector<std::string> share_errors;
     std::vector<QueryResult> share_results = e.query_batch(sets, {}, false, share_errors);
-    for (std::size_t k = 0; k < share.size(); ++k) {
-      results[share[k]] = std::move(share_results[k]);
-      errors[share[k]] = std::move(share_errors[k]);
+    for (std::size_t j = 0; j < share.size(); ++j) {
+      results[share[j]] = std::move(share_results[j]);
+      errors[share[j]] = std::move(share_errors[j]);
     }
+    return true;
   };
-  // Thread 0 answers with `emulator`, every other thread with an Emulator of its own.
-  std::vector<std::unique_ptr<Emulator>> own(static_cast<std::size_t>(n));
-  parallel_for(
-      static_cast<std::size_t>(n), n,
-      [&](int t) {
-        if (t > 0) own[t] = std::make_unique<Emulator>(emulator.model(), emulator.backend());
-      },
-      [&](int t, std::size_t share) { work(static_cast<int>(share), t > 0 ? *own[t] : emulator); });
+  if (n == 1) {
+    run_share(emulator, 0);
+  } else {
+    for_each_with_emulator(emulator.model(), static_cast<std::size_t>(n), n, run_share, emulator.backend());
+  }
   return results;
 }
 

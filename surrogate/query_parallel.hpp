@@ -1,18 +1,27 @@
 #pragma once
 /// @file query_parallel.hpp
-/// Many emulator queries on several threads (`query --samples`, `sensitivity`): each thread has an
-/// Emulator of its own (the same model and backend; one Emulator answers one query at a time) and
-/// runs an interleaved share of the queries in lockstep batches of eight (Emulator::query_batch),
-/// every query from the case's initial state. So a result does not depend on the other queries or
+/// Emulator work on several threads, each thread with an Emulator of its own (one Emulator answers
+/// one query at a time: its network scratch is per emulator): `heartemu train`'s C++ stages
+/// (for_each_with_emulator), and many queries (`query --samples`, `sensitivity`: query_in_parallel,
+/// an interleaved share of the queries per thread in lockstep batches of eight, Emulator::query_batch,
+/// every query from the case's initial state). So a result does not depend on the other queries or
 /// on the thread count beyond the Newton tolerance of the lockstep step (1e-8 relative: the lanes
 /// of a batch share their Jacobian refreshes).
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "surrogate/emulator_run.hpp"
 
 namespace heartemu::surrogate {
+
+/// work(emulator, i) for i = 0 .. n−1 over `threads` threads (core/parallel_for.hpp), each with its
+/// own Emulator of `model` and `backend`; work returns false to stop the others.
+void for_each_with_emulator(const EmulatorModel& model, std::size_t n, int threads,
+                            const std::function<bool(const Emulator&, std::size_t)>& work,
+                            Backend backend = Backend::eigen);
 
 /// The threads to use for `queries` queries: `requested`, or every hardware thread when it is 0;
 /// at least 1 and at most one per query.

@@ -11,12 +11,13 @@
 #include <memory>
 
 #include "core/errors.hpp"
+#include "core/parallel_for.hpp"
 #include "core/text_format.hpp"
 #include "fom/circulation/circulation_parameters.hpp"
 #include "surrogate/emulator_run.hpp"
+#include "surrogate/query_parallel.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "surrogate/latent_chamber.hpp"
-#include "training/train/sample_parallel.hpp"
 
 namespace heartemu::training {
 
@@ -244,7 +245,7 @@ class ClosedLoopFit {
 
   /// The limit cycles of `samples` under `model`, warm-started from `states` where they hold one.
   void cycles(const surrogate::EmulatorModel& model, const std::vector<std::size_t>& samples, std::vector<CycleState>& states) {
-    for_each_sample_parallel(model, samples.size(), o_.threads, [&](const surrogate::Emulator& e, std::size_t i) {
+    surrogate::for_each_with_emulator(model, samples.size(), o_.threads, [&](const surrogate::Emulator& e, std::size_t i) {
       const std::size_t s = samples[i];
       CycleState& cs = states[s];
       surrogate::QueryOptions q;
@@ -365,11 +366,11 @@ class ClosedLoopFit {
     };
     // Base runs, then the columns of the states and of the weights (one emulator per weight).
     try {
-      for_each_sample_parallel(set_.model, ns, o_.threads, [&](const surrogate::Emulator& e, std::size_t i) {
+      surrogate::for_each_with_emulator(set_.model, ns, o_.threads, [&](const surrogate::Emulator& e, std::size_t i) {
         two_beats(e, i, states_[train_[i]].state, Phi0[i], B0[i], true);
         return true;
       });
-      for_each_sample_parallel(set_.model, ns * nx, o_.threads, [&](const surrogate::Emulator& e, std::size_t job) {
+      surrogate::for_each_with_emulator(set_.model, ns * nx, o_.threads, [&](const surrogate::Emulator& e, std::size_t job) {
         const std::size_t i = job / nx, k = job % nx;
         std::vector<double> x0 = states_[train_[i]].state;
         const double h = o_.state_step * std::max(std::abs(x0[k]), 1e-3);

@@ -10,12 +10,12 @@ std::vector<double> ru_permissivity(const surrogate::ChamberWall& wall, const su
   const std::size_t steps = lambda.size();
   const std::size_t total = static_cast<std::size_t>(beats) * steps;
   std::vector<double> P(steps, 0.0);
+  const double h = dt / substeps;
   for (double t_i : query.segment_times) {
     lumped::RuSegmentStepper segment(p, (*query.calcium)(-t_i), p.SL0 * lambda[0]);
     for (std::size_t n = 0; n < total; ++n) {
       const std::size_t k = n % steps;
       if (n + steps >= total) P[k] += segment.permissivity();  // the last beat, at t = k dt
-      const double h = dt / substeps;
       for (int j = 1; j <= substeps; ++j) {  // λ linear over the step
         const double w = static_cast<double>(j) / substeps;
         const double SL = p.SL0 * ((1.0 - w) * lambda[k] + w * lambda[(k + 1) % steps]);

@@ -17,6 +17,7 @@
 #include "fom/lumped/one_fibre.hpp"
 #include "surrogate/compare.hpp"
 #include "surrogate/emulator_run.hpp"
+#include "surrogate/query_parallel.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "surrogate/latent_chamber.hpp"
 #include "training/dataset.hpp"
@@ -24,7 +25,6 @@
 #include "training/train/closed_loop_fit.hpp"
 #include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/ru_response.hpp"
-#include "training/train/sample_parallel.hpp"
 
 namespace heartemu::training {
 
@@ -611,7 +611,7 @@ void attach_sensitivities(const TrainSpec& spec, TrainingSet& set, const std::st
     std::mutex mutex;
     std::size_t done = 0;
     std::string input_error;  // an InputError of a worker, rethrown after the join
-    for_each_sample_parallel(set.model, todo.size(), spec.threads, [&](const surrogate::Emulator& emulator, std::size_t i) {
+    surrogate::for_each_with_emulator(set.model, todo.size(), spec.threads, [&](const surrogate::Emulator& emulator, std::size_t i) {
       const std::size_t s = todo[i];
       PermissivitySensitivity r;
       try {
@@ -716,7 +716,7 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
   std::vector<RoundTerms> results(todo.size());
   std::mutex mutex;
   std::size_t done = 0;
-  for_each_sample_parallel(set.model, todo.size(), spec.threads, [&](const surrogate::Emulator& emulator, std::size_t i) {
+  surrogate::for_each_with_emulator(set.model, todo.size(), spec.threads, [&](const surrogate::Emulator& emulator, std::size_t i) {
     const std::size_t s = todo[i];
     RoundTerms& r = results[i];
     try {
