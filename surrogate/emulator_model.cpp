@@ -105,7 +105,8 @@ std::string model_json(const EmulatorModel& m) {
     }
     o << "],\n      \"segments_key\": " << quote_string(ch.segments_key) << ",\n      \"decays\": " << numbers(ch.decays);
     o << ",\n      \"drive_scale\": " << num(ch.drive_scale) << ", \"permissivity_scale\": " << num(ch.permissivity_scale)
-      << ",\n      \"latent\": " << ch.latent
+      << ",\n      \"latent\": " << ch.latent << (ch.steady_input ? ", \"steady_input\": true" : "")
+      << (ch.steady_reference ? ", \"steady_reference\": true" : "")
       << ", \"harmonics\": " << ch.harmonics << ", \"time_scale\": " << num(ch.time_scale) << ",\n      \"layers\": [";
     for (std::size_t l = 0; l < ch.layers.size(); ++l) {
       const auto& L = ch.layers[l];
@@ -179,6 +180,8 @@ EmulatorModel parse_model(const std::string& text_in, const std::string& label) 
     c.drive_scale = number(cv, "drive_scale", where);
     c.permissivity_scale = number(cv, "permissivity_scale", where);
     c.latent = static_cast<int>(number(cv, "latent", where));
+    c.steady_input = cv.has("steady_input") && cv.at("steady_input").boolean;
+    c.steady_reference = cv.has("steady_reference") && cv.at("steady_reference").boolean;
     c.harmonics = static_cast<int>(number(cv, "harmonics", where));
     c.time_scale = number(cv, "time_scale", where);
     int cols = c.input_size();

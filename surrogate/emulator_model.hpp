@@ -86,13 +86,22 @@ struct ChamberNet {
   int latent = 4;
   int harmonics = 1;
   std::vector<double> decays;            ///< [s] activation features mean_i exp(−s_i/τ_j)
+  /// true: u also holds, after d, the quasi-steady permissivity mean_i P_ss(c_i/K_d(SL)) over the
+  /// segments (steady_permissivity.hpp); false in models written before it (absent in the file).
+  bool steady_input = false;
+  /// true: that input takes K_d at the reference length (λ = 1) instead of the live stretch, so it is
+  /// a known function of time and the stretch reaches the network through d alone.
+  bool steady_reference = false;
   double drive_scale = 1.0;              ///< d_s, the largest c̄/K_d of the training set [-]
   double permissivity_scale = 1.0;       ///< largest P̄ of the training set [-] (diagnostic)
   double time_scale = 0.05;              ///< τ [s]
   std::vector<DenseLayer> layers;        ///< hidden (tanh) ..., output (linear, 2·latent rows: o_a, o_k)
-  /// Entries of u after z and d (harmonics, activation features, θ̂): the inputs known ahead.
+  /// Entries of u after z, d and the quasi-steady permissivity (harmonics, activation features, θ̂):
+  /// the inputs known ahead.
   int known_size() const { return 2 * harmonics + static_cast<int>(decays.size()) + static_cast<int>(theta.size()); }
-  int input_size() const { return latent + 1 + known_size(); }
+  /// Entries of u that depend on the stretch of the step: d, and P_ss when steady_input.
+  int drive_size() const { return steady_input ? 2 : 1; }
+  int input_size() const { return latent + drive_size() + known_size(); }
 };
 
 struct EmulatorModel {

@@ -83,6 +83,7 @@ EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::st
     q.segment_times = ec.setup.lumped.activation_times(net.name);
     q.calcium = lumped::steady_state_calcium(ec.setup.lumped.calcium_pacing(net.name, ec.setup.circulation.T_HB));
     q.rdq20 = w.rdq20;
+    if (net.steady_input) q.steady = steady_permissivity_table(w.rdq20);
     ec.queries.push_back(q);
   }
   return ec;

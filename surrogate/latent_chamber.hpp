@@ -15,6 +15,7 @@
 #include "fom/lumped/calcium_transients.hpp"
 #include "fom/lumped/one_fibre.hpp"
 #include "surrogate/emulator_model.hpp"
+#include "surrogate/steady_permissivity.hpp"
 
 namespace heartemu::surrogate {
 
@@ -35,6 +36,7 @@ struct ChamberQuery {
   std::vector<double> segment_times;     ///< t_i [s], at least one
   std::shared_ptr<const lumped::PeriodicCalcium> calcium;
   cell::Rdq20Parameters rdq20;           ///< Kd0, alphaKd, SL0 of the chamber's set
+  std::shared_ptr<const SteadyPermissivity> steady;  ///< P_ss(d) of that set (ChamberNet::steady_input)
 };
 
 /// c̄(t) = mean_i [Ca2+]_i(t − t_i) over the segments [µM].
@@ -48,9 +50,12 @@ inline double raw_calcium_drive(const ChamberQuery& q, double c_mean, double lam
 inline double calcium_drive(const ChamberNet& net, const ChamberQuery& q, double c_mean, double lambda) {
   return std::min(raw_calcium_drive(q, c_mean, lambda) / net.drive_scale, 1.5);
 }
+/// mean_i P_ss(c_i / K_d(SL0 λ)) over the segments, c_i = [Ca2+]_i(t − t_i) given [µM] (q.steady set).
+double quasi_steady_permissivity(const ChamberQuery& q, const double* segment_calcium, double lambda);
 /// Fills x (known_size() entries: harmonics, activation features, θ̂) at time t.
 void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double* x);
-/// Fills u[latent ..] (d, then the known inputs x) at time t and fibre stretch λ.
+/// Fills u[latent ..] (d, P_ss when net.steady_input, then the known inputs x) at time t and fibre
+/// stretch λ.
 void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u);
 /// The gated update of z (latent entries) over dt from the network output out (2·latent entries)
 /// (simd_math.cpp).

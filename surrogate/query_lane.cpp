@@ -39,6 +39,7 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
   // features, θ̂) and the mean calcium c̄; the drive u[latent] = c̄/K_d(λ) is formed at run time.
   table_.resize(nc);
   calcium_.resize(nc);
+  segment_calcium_.resize(nc);
   z_.resize(nc);
   prescribed_.assign(nc, 0);
   permissivity_.assign(nc, 0.0);
@@ -52,9 +53,14 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
     const int n_in = net.input_size();
     table_[c].assign(static_cast<std::size_t>(steps_) * n_in, 0.0);
     calcium_[c].resize(steps_);
+    const ChamberQuery& q = ec_.queries[c];
+    const std::size_t segments = q.segment_times.size();
+    if (net.steady_input) segment_calcium_[c].resize(static_cast<std::size_t>(steps_) * segments);
     for (int n = 0; n < steps_; ++n) {
-      known_inputs(net, ec_.queries[c], n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + 1]);
-      calcium_[c][n] = mean_calcium(ec_.queries[c], n * dt_);
+      known_inputs(net, q, n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + net.drive_size()]);
+      calcium_[c][n] = mean_calcium(q, n * dt_);
+      if (!net.steady_input) continue;
+      for (std::size_t i = 0; i < segments; ++i) segment_calcium_[c][n * segments + i] = (*q.calcium)(n * dt_ - q.segment_times[i]);
     }
     z_[c].assign(net.latent, 0.0);
     set_permissivity(c, prescribed_[c] ? options_.prescribed_permissivity(
@@ -113,8 +119,14 @@ void QueryLane::network_input(std::size_t c, double* u, int stride) const {
   const int n_in = net.input_size(), m = net.latent;
   const double* row = &table_[c][static_cast<std::size_t>(n_) * n_in];
   for (int j = 0; j < m; ++j) u[j * stride] = z_[c][j];
-  u[m * stride] = calcium_drive(net, ec_.queries[c], calcium_[c][n_], stretch(c));
-  for (int j = m + 1; j < n_in; ++j) u[j * stride] = row[j];
+  const ChamberQuery& q = ec_.queries[c];
+  const double lambda = stretch(c);
+  u[m * stride] = calcium_drive(net, q, calcium_[c][n_], lambda);
+  if (net.steady_input) {
+    u[(m + 1) * stride] = quasi_steady_permissivity(q, &segment_calcium_[c][static_cast<std::size_t>(n_) * q.segment_times.size()],
+                                                    net.steady_reference ? 1.0 : lambda);
+  }
+  for (int j = m + net.drive_size(); j < n_in; ++j) u[j * stride] = row[j];
 }
 
 void QueryLane::set_permissivity(std::size_t c, double P) {

@@ -79,9 +79,10 @@ class QueryLane {
   std::vector<std::shared_ptr<const EmulatedChamber>> chambers_;
   std::unique_ptr<circulation::Network> network_;
   std::vector<int> v_index_;
-  /// Per chamber: the tabulated known inputs (steps × input size), the mean calcium per step, z,
-  /// and whether P̄ is prescribed (the oracle) instead of the network's.
-  std::vector<std::vector<double>> table_, calcium_, z_;
+  /// Per chamber: the tabulated known inputs (steps × input size), the mean calcium per step, the
+  /// segments' calcium per step (steps × segments, only for ChamberNet::steady_input), z, and
+  /// whether P̄ is prescribed (the oracle) instead of the network's.
+  std::vector<std::vector<double>> table_, calcium_, segment_calcium_, z_;
   std::vector<char> prescribed_;
   std::vector<double> permissivity_, lambda_;
   std::vector<double> y_, y_before_, start_, magnitude_;

@@ -16,7 +16,8 @@ inline std::string read_file(const std::string& path) {
   return s.str();
 }
 
-inline EmulatorModel synthetic_model(unsigned seed = 5) {
+/// steady: every chamber also takes the quasi-steady RU permissivity (ChamberNet::steady_input).
+inline EmulatorModel synthetic_model(unsigned seed = 5, bool steady = false) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(-0.5, 0.5);
   EmulatorModel m;
@@ -40,6 +41,7 @@ inline EmulatorModel synthetic_model(unsigned seed = 5) {
     c.latent = 3;
     c.harmonics = 2;
     c.decays = {0.02, 0.1};
+    c.steady_input = steady;
     int cols = c.input_size();
     for (int rows : {8, 2 * c.latent}) {
       DenseLayer L;

@@ -392,3 +392,36 @@ TEST(Train, ClosedLoopEarlyStoppingNeedsValidationOutOfTheFit) {
                    std::string(kSpec) + "closed_loop_fit_early_stopping = true\nclosed_loop_fit_validation = true\n", "toy.toml"),
                heartemu::InputError);
 }
+
+// [emulator] steady_input (every chamber, unless [chambers.X] steady_input says otherwise) and
+// steady_input_stretch: the networks get one more exogenous input, the quasi-steady RU permissivity
+// (surrogate/steady_permissivity.hpp), between the drive and the known inputs; it is in (0, 1).
+TEST(Train, SteadyInputFromTheSpec) {
+  std::string text(kSpec);
+  text.replace(text.find("[emulator]"), 10, "[emulator]\nsteady_input = true\nsteady_input_stretch = \"reference\"");
+  text.replace(text.find("[chambers.RA]"), 13, "[chambers.RA]\nsteady_input = false");
+  const auto set = training::build_training_set(training::parse_train_spec(text, "toy.toml"), dataset());
+  const auto plain = training::build_training_set(training::parse_train_spec(kSpec, "toy.toml"), dataset());
+  for (std::size_t c = 0; c < set.model.chambers.size(); ++c) {
+    const auto& net = set.model.chambers[c];
+    const bool on = net.name != "RA";
+    EXPECT_EQ(net.steady_input, on) << net.name;
+    EXPECT_EQ(net.steady_reference, on) << net.name;
+    EXPECT_EQ(set.chambers[c].features, plain.chambers[c].features + (on ? 1 : 0)) << net.name;
+    if (!on) continue;
+    const auto& tr = set.chambers[c];
+    double lo = 1.0, hi = 0.0;
+    for (int k = 0; k < tr.steps; ++k) {
+      const double P = tr.exogenous[static_cast<std::size_t>(k) * tr.features + 1];  // after d
+      lo = std::min(lo, P), hi = std::max(hi, P);
+      EXPECT_DOUBLE_EQ(tr.exogenous[static_cast<std::size_t>(k) * tr.features],
+                       plain.chambers[c].exogenous[static_cast<std::size_t>(k) * plain.chambers[c].features]);  // d unchanged
+    }
+    EXPECT_GT(lo, 0.0) << net.name;
+    EXPECT_LT(hi, 1.0) << net.name;
+    EXPECT_GT(hi - lo, 0.3) << net.name;  // it follows the beat
+  }
+  std::string bad(kSpec);
+  bad.replace(bad.find("[emulator]"), 10, "[emulator]\nsteady_input_stretch = \"instant\"");
+  EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
+}

@@ -8,10 +8,12 @@
 //   models/lumped_emulator_third.csv   a third (lumped_emulator_third.toml, seed 7005; 28 of 30 periodic),
 //                                      drawn in session 13 after the first two had ranked that session's
 //                                      candidate fits; evaluated with the candidate and the shipped model
+//   models/lumped_emulator_fourth.csv  a fourth (lumped_emulator_fourth.toml, seed 7011; 30 of 30 periodic),
+//                                      drawn in session 14 before that session's candidates were trained
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
 // STATUS: the format-2 model (learned RU permissivity, exact crossbridges, fitted with the biomarker
-// term, then the two-layer closed-loop fit) meets the live-0D limits and every limit on the second and
-// third held-out sets; on the first it misses ESV_LV at one point (2.05 %; docs/emulators.md §7), so
+// term, then the two-layer closed-loop fit) meets the live-0D limits and every limit on the second,
+// third and fourth held-out sets; on the first it misses ESV_LV at one point (2.05 %; docs/emulators.md §7), so
 // that test fails today, hence the label `slow`.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
@@ -86,6 +88,13 @@ TEST(LumpedEmulator, ThirdHeldOutSetWithinTheIssueLimits) {
   const Emulator e = shipped();
   const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_third.csv");
   ASSERT_GE(pairs.size(), 20u);  // 28 periodic of 30
+  check(compare_pairs(pairs), 0.02, 0.05);
+}
+
+TEST(LumpedEmulator, FourthHeldOutSetWithinTheIssueLimits) {
+  const Emulator e = shipped();
+  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_fourth.csv");
+  ASSERT_EQ(pairs.size(), 30u);  // 30 periodic of 30
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 

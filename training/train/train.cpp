@@ -69,6 +69,11 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.harmonics = e["harmonics"].value_or(s.harmonics);
   s.time_scale = e["time_scale"].value_or(s.time_scale);
   s.drive_scale = e["drive_scale"].value_or(s.drive_scale);
+  s.steady_input = e["steady_input"].value_or(s.steady_input);
+  s.steady_input_stretch = e["steady_input_stretch"].value_or(s.steady_input_stretch);
+  if (s.steady_input_stretch != "live" && s.steady_input_stretch != "reference") {
+    throw InputError(label + ": [emulator] steady_input_stretch must be \"live\" or \"reference\" (got \"" + s.steady_input_stretch + "\")");
+  }
   assign_array(e["decays"].as_array(), s.decays, 0.0);
   const auto t = tbl["training"];
   s.seed = t["seed"].value_or<long long>(static_cast<long long>(s.seed));
@@ -165,6 +170,7 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
     cs.segments_key = (*c)["segments_key"].value_or(std::string());
     cs.latent = (*c)["latent"].value_or(0);
     if (cs.latent < 0) throw InputError(label + ": chambers." + std::string(name.str()) + ".latent must be >= 1 (or absent)");
+    if (const auto steady = (*c)["steady_input"].value<bool>()) cs.steady_input = *steady ? 1 : 0;
     if ((*c).contains("tension_key")) {
       throw InputError(label + ": chambers." + std::string(name.str()) +
                        ".tension_key: removed in format 2 (the crossbridge parameters, a_XB included, are exact inputs)");
@@ -345,6 +351,8 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     net.segments_key = it->second.segments_key;
     net.decays = spec.decays;
     net.latent = it->second.latent > 0 ? it->second.latent : spec.latent;
+    net.steady_input = it->second.steady_input >= 0 ? it->second.steady_input == 1 : spec.steady_input;
+    net.steady_reference = net.steady_input && spec.steady_input_stretch == "reference";
     net.harmonics = spec.harmonics;
     net.time_scale = spec.time_scale;
     m.chambers.push_back(net);
@@ -528,7 +536,7 @@ void start_from_weights(TrainingSet& set, const std::string& path) {
   for (auto& net : set.model.chambers) {
     const surrogate::ChamberNet& other = from.chamber(net.name);
     if (other.input_size() != net.input_size() || other.latent != net.latent || other.drive_scale != net.drive_scale ||
-        other.layers.empty()) {
+        other.steady_input != net.steady_input || other.steady_reference != net.steady_reference || other.layers.empty()) {
       throw InputError("[training] initial_weights = " + path + ": chamber " + net.name +
                        " has other inputs, latent size or drive scale than this spec and dataset, or no weights");
     }

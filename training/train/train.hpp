@@ -30,6 +30,7 @@ struct ChamberTrainSpec {
   std::vector<surrogate::ActivationTerm> spread;
   std::string segments_key;
   int latent = 0;  ///< latent states of this chamber ([chambers.X] latent); 0 = TrainSpec::latent
+  int steady_input = -1;  ///< [chambers.X] steady_input (1/0); −1 = TrainSpec::steady_input
 };
 
 struct TrainSpec {
@@ -44,6 +45,13 @@ struct TrainSpec {
   double time_scale = 0.05;        ///< τ [s]
   /// d_s of every chamber's calcium drive min(c̄/K_d / d_s, 1.5) [-]; 0 = the training maximum of
   /// c̄/K_d (the default). The shipped model fixes 1.5 (docs/emulators.md §7).
+  /// [emulator] steady_input: the quasi-steady RU permissivity mean_i P_ss(d_i) as a network input
+  /// (surrogate/steady_permissivity.hpp; ChamberNet::steady_input), for every chamber unless its
+  /// [chambers.X] table says otherwise.
+  bool steady_input = false;
+  /// [emulator] steady_input_stretch = "live" (default) or "reference": K_d of that input at the live
+  /// stretch or at λ = 1 (ChamberNet::steady_reference).
+  std::string steady_input_stretch = "live";
   double drive_scale = 0.0;
   std::map<std::string, ChamberTrainSpec> chambers;  ///< LV RV LA RA
   unsigned long long seed = 1;
