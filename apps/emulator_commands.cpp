@@ -124,7 +124,9 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     const std::string dir = default_out(o.out_dir, "query", o.model);
     if (o.samples.empty()) {
       const surrogate::Emulator emulator(model, backend);
-      const surrogate::QueryResult r = emulator.query(o.overrides);
+      surrogate::QueryOptions options;
+      options.extrapolate_limit_cycle = !o.no_cycle_extrapolation;
+      const surrogate::QueryResult r = emulator.query(o.overrides, options);
       for (const auto& w : r.warnings) err << "heartemu: warning: " << w << "\n";
       try {
         write_run_output(dir, surrogate::query_run_output(emulator, r, o.model));
@@ -133,7 +135,8 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
       }
       if (!o.quiet) {
         print_map(r.biomarkers, out);
-        out << "\n" << r.beats << " beats" << (r.converged ? " (limit cycle)" : " (NOT converged)") << ", "
+        out << "\n" << r.beats << " beats" << (r.converged ? " (limit cycle)" : " (NOT converged)")
+            << (r.extrapolations > 0 ? ", " + std::to_string(r.extrapolations) + " extrapolation(s)" : std::string()) << ", "
             << format_number(1e3 * r.seconds_per_beat) << " ms per heartbeat ("
             << format_number(r.T_HB / r.seconds_per_beat) << "x real time; "
             << (r.dedicated_stepper ? "dedicated loop step, " : "generic circulation step, ")
@@ -159,7 +162,9 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     }
     const surrogate::Emulator emulator(model, backend);
     std::vector<std::string> errors;
-    const std::vector<surrogate::QueryResult> results = surrogate::query_in_parallel(emulator, sets, threads, errors);
+    surrogate::QueryOptions options;
+    options.extrapolate_limit_cycle = !o.no_cycle_extrapolation;
+    const std::vector<surrogate::QueryResult> results = surrogate::query_in_parallel(emulator, sets, threads, errors, options);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<std::string> names;
     long beats = 0;

@@ -23,6 +23,7 @@ struct QueryCommandOptions {
   bool describe = false;
   std::string backend = "eigen";
   int threads = 0;  ///< for --samples; 0: every hardware thread
+  bool no_cycle_extrapolation = false;  ///< QueryOptions::extrapolate_limit_cycle = false
   bool quiet = false;
 };
 int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream& err);

@@ -110,6 +110,8 @@ int main(int argc, char** argv) {
   query_cmd->add_flag("--describe", query_opt.describe, "Print the model's inputs and emulated case as JSON");
   query_cmd->add_option("--backend", query_opt.backend, "Network evaluation: eigen (default) or torch");
   query_cmd->add_option("--threads", query_opt.threads, "Threads for --samples (default 0: every hardware thread)")->check(CLI::NonNegativeNumber);
+  query_cmd->add_flag("--no-cycle-extrapolation", query_opt.no_cycle_extrapolation,
+                      "Run every beat to the limit cycle, without the jump along its slowest mode (as the FOM)");
   query_cmd->add_flag("--quiet,-q", query_opt.quiet, "Print nothing on success");
   app::CalibrateCommandOptions calibrate_opt;
   auto* calibrate_cmd = cli.add_subcommand("calibrate", "Fit emulator inputs to biomarker targets (Nelder-Mead, multi-start)");

@@ -66,6 +66,14 @@ class EmulatorLoopStepper {
   /// Tells the stepper that y advanced by another scheme (keeps the BDF2 history consistent).
   void accept_external_step(const std::vector<double>& y_before, double dt);
   void reset() { has_previous_ = has_older_ = false; }
+  /// Adds delta to the step history (y moved by delta with its trajectory): BDF2 and the quadratic
+  /// predictor go on without a restart.
+  void translate_history(const std::vector<double>& delta) {
+    for (std::size_t i = 0; i < delta.size(); ++i) {
+      if (has_previous_) previous_[i] += delta[i];
+      if (has_older_) older_[i] += delta[i];
+    }
+  }
   /// The state before the last step when that step had this dt (the next step is BDF2), else null.
   const std::vector<double>* history(double dt) const { return has_previous_ && previous_dt_ == dt ? &previous_ : nullptr; }
   void set_newton_tolerance(double tolerance) { tolerance_ = tolerance; }

@@ -37,6 +37,8 @@ struct QueryResult {
   std::map<std::string, double> biomarkers;
   std::vector<double> cycle_changes;
   int beats = 0;                               ///< including the recorded beat
+  int extrapolations = 0;                      ///< jumps to the extrapolated limit cycle (QueryOptions)
+  int undone_extrapolations = 0;               ///< of which undone (the next beat changed more than half as much)
   bool converged = false;
   double wall_seconds = 0.0;
   double seconds_per_beat = 0.0;               ///< wall time / beats
@@ -70,6 +72,11 @@ struct QueryOptions {
   /// Verification only: step with the generic circulation::FixedStepper even where the dedicated
   /// EmulatorLoopStepper (emulator_loop.hpp) applies.
   bool generic_stepper = false;
+  /// Jump to the limit cycle once the beat starts converge along one slow mode
+  /// (circulation::LimitCycleExtrapolation: s* = s_k + r/(1 − r) Δ_k); the convergence test is
+  /// unchanged (a beat after the jump must change the state by less than circulation.cycle_tolerance).
+  /// Not with prescribed_permissivity (whose own state would not follow the jump).
+  bool extrapolate_limit_cycle = true;
 };
 
 class QueryLane;

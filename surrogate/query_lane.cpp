@@ -110,6 +110,22 @@ std::vector<double> QueryLane::full_state() const {
   return s;
 }
 
+void QueryLane::jump_to(const std::vector<double>& s) {
+  std::vector<double> delta(y_.size());
+  std::size_t k = 0;
+  for (double& v : y_) delta[k] = s[k] - v, v = s[k], ++k;
+  for (std::size_t c = 0; c < z_.size(); ++c) {
+    for (double& v : z_[c]) v = std::clamp(s[k++], 0.0, 1.0);
+    if (!prescribed_[c]) set_permissivity(c, permissivity_readout(z_[c].data()));
+  }
+  // The trajectory moves with the state (the jump is along the slow mode, nearly the same at the
+  // previous steps): the steppers' histories are translated, not restarted, so that the jump adds no
+  // implicit-Euler step's error (which kept a 1e-8 tolerance from ever being met).
+  stepper_->translate_history(delta);
+  if (loop_) loop_->translate_history(delta);
+  loop_stretch_ = false;
+}
+
 double QueryLane::stretch(std::size_t c) const {
   return loop_stretch_ ? lambda_[c] : lumped::fibre_stretch(y_[v_index_[c]], ec_.walls[c].geometry);
 }
@@ -235,9 +251,44 @@ void QueryLane::end_of_beat() {
   }
   r_.cycle_changes.push_back(change);
   start_ = now;
-  for (std::size_t i = 0; i < start_.size(); ++i) magnitude_[i] = std::abs(start_[i]);
   const auto& p = ec_.setup.circulation;
-  if (beat_ >= p.min_beats && change < p.cycle_tolerance) r_.converged = true;
+  bool undone = false;
+  // The first beat after a jump relaxes the fast modes the jump excites (its change is about the
+  // change before the jump, e.g. 2.8e-3 after 2.5e-3 at column E, then 5.1e-4, 1.1e-4): the second
+  // tells whether the jump helped, i.e. changed less than the r² × the change before it that two
+  // more beats without the jump would have left.
+  if (checking_jump_ && ++beats_since_jump_ == 2) {
+    checking_jump_ = false;
+    const double r = extrapolation_.last_ratio();
+    if (!(change < r * r * change_before_jump_)) {
+      // It did not (the beat map is not linear that far out, e.g. next to the alternans): back to
+      // the beat start it left, steppers restarted there, and no more jumps in this query.
+      std::size_t k = 0;
+      for (double& v : y_) v = before_jump_[k++];
+      for (std::size_t c = 0; c < z_.size(); ++c) {
+        for (double& v : z_[c]) v = before_jump_[k++];
+        if (!prescribed_[c]) set_permissivity(c, permissivity_readout(z_[c].data()));
+      }
+      stepper_->reset();
+      if (loop_) loop_->reset();
+      loop_stretch_ = false;
+      start_ = before_jump_;
+      extrapolation_off_ = undone = true;
+      ++r_.undone_extrapolations;
+    }
+  }
+  if (!undone && beat_ >= p.min_beats && change < p.cycle_tolerance) r_.converged = true;
+  if (!undone && !r_.converged && beat_ < max_beats_ && options_.extrapolate_limit_cycle && !extrapolation_off_ &&
+      !options_.prescribed_permissivity && extrapolation_.observe(now, magnitude_, jump_)) {
+    before_jump_ = now;
+    change_before_jump_ = change;
+    checking_jump_ = true;
+    beats_since_jump_ = 0;
+    jump_to(jump_);
+    start_ = jump_;
+    ++r_.extrapolations;
+  }
+  for (std::size_t i = 0; i < start_.size(); ++i) magnitude_[i] = std::abs(start_[i]);
   if (r_.converged || beat_ >= max_beats_) {
     if (options_.record) {  // one more beat, recorded at every step
       recording_ = true;

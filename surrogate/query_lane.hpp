@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fom/circulation/limit_cycle_extrapolation.hpp"
 #include "fom/circulation/network.hpp"
 #include "fom/circulation/time_integration.hpp"
 #include "surrogate/emulator_loop.hpp"
@@ -66,6 +67,9 @@ class QueryLane {
   /// P̄ of chamber c for the coming step, into the chamber model and the loop stepper.
   void set_permissivity(std::size_t c, double P);
   std::vector<double> full_state() const;
+  /// Sets the circulation states and every z from s (full_state's layout; z clamped to [0, 1]) and
+  /// moves the steppers' histories with it (BDF2 goes on).
+  void jump_to(const std::vector<double>& s);
   void record(double t_rel);
   void end_of_beat();
   void check_finite() const;
@@ -85,7 +89,13 @@ class QueryLane {
   std::vector<std::vector<double>> table_, calcium_, segment_calcium_, z_;
   std::vector<char> prescribed_;
   std::vector<double> permissivity_, lambda_;
-  std::vector<double> y_, y_before_, start_, magnitude_;
+  std::vector<double> y_, y_before_, start_, magnitude_, jump_;
+  circulation::LimitCycleExtrapolation extrapolation_;
+  /// The last jump: the beat start it left and the change before it, checked at the next beat end.
+  std::vector<double> before_jump_;
+  double change_before_jump_ = 0.0;
+  bool checking_jump_ = false, extrapolation_off_ = false;
+  int beats_since_jump_ = 0;
   std::unique_ptr<circulation::FixedStepper> stepper_;
   std::unique_ptr<EmulatorLoopStepper> loop_;
   bool loop_stretch_ = false;  ///< lambda_ holds the stretches of y (the last step was the loop's)

@@ -26,7 +26,7 @@ void for_each_with_emulator(const EmulatorModel& model, std::size_t n, int threa
 }
 
 std::vector<QueryResult> query_in_parallel(const Emulator& emulator, const std::vector<std::vector<std::string>>& overrides,
-                                           int threads, std::vector<std::string>& errors) {
+                                           int threads, std::vector<std::string>& errors, const QueryOptions& options) {
   const int n = query_threads(threads, overrides.size());
   std::vector<QueryResult> results(overrides.size());
   errors.assign(overrides.size(), "");
@@ -39,7 +39,7 @@ std::vector<QueryResult> query_in_parallel(const Emulator& emulator, const std::
       sets.push_back(overrides[i]);
     }
     std::vector<std::string> share_errors;
-    std::vector<QueryResult> share_results = e.query_batch(sets, {}, false, share_errors);
+    std::vector<QueryResult> share_results = e.query_batch(sets, options, false, share_errors);
     for (std::size_t j = 0; j < share.size(); ++j) {
       results[share[j]] = std::move(share_results[j]);
       errors[share[j]] = std::move(share_errors[j]);

@@ -30,6 +30,6 @@ int query_threads(int requested, std::size_t queries);
 /// Runs overrides[i] as query i (errors[i]: "" or why the query failed; an InputError for a bad
 /// key or value is rethrown after the threads join).
 std::vector<QueryResult> query_in_parallel(const Emulator& emulator, const std::vector<std::vector<std::string>>& overrides,
-                                           int threads, std::vector<std::string>& errors);
+                                           int threads, std::vector<std::string>& errors, const QueryOptions& options = {});
 
 }  // namespace heartemu::surrogate

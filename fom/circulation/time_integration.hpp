@@ -56,6 +56,13 @@ class FixedStepper {
     previous_dt_ = dt;
     has_previous_ = true;
   }
+  /// Adds delta to the step history (the caller moved y by delta and the trajectory with it, e.g. a
+  /// jump to an extrapolated limit cycle), so that bdf2 goes on without a restart.
+  void translate_history(const std::vector<double>& delta) {
+    if (has_previous_) {
+      for (std::size_t i = 0; i < previous_.size(); ++i) previous_[i] += delta[i];
+    }
+  }
   /// Newton stops when max_i |δ_i|/max(|z_i|, 1) is below this (default 1e-10).
   void set_newton_tolerance(double tolerance) { newton_tolerance_ = tolerance; }
   long rhs_evaluations() const { return rhs_evaluations_; }

@@ -1,0 +1,94 @@
+// circulation::LimitCycleExtrapolation (fom/circulation/limit_cycle_extrapolation.hpp) on linear beat
+// maps s_{k+1} = s* + A (s_k − s*) whose modes are known: with one slow mode (0.93, the lumped heart's
+// at column E) and a fast one it proposes s* once the fast mode has decayed, to the accuracy the fast
+// mode leaves; it proposes nothing for an alternating (period-2) mode, for two slow modes whose mix
+// still turns the differences, or for a jump longer than max_jump.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "fom/circulation/limit_cycle_extrapolation.hpp"
+
+using heartemu::circulation::LimitCycleExtrapolation;
+using heartemu::circulation::LimitCycleExtrapolationSettings;
+
+namespace {
+
+// s = s* + a1 r1^k e1 + a2 r2^k e2 with e1 = (1, 1, 0)/√2, e2 = (1, −1, 1)/√3 (not orthogonal to e1
+// in the max norm the caller uses, as in a real beat map).
+std::vector<double> beat(int k, double r1, double a1, double r2, double a2) {
+  const double s1 = a1 * std::pow(r1, k) / std::sqrt(2.0), s2 = a2 * std::pow(r2, k) / std::sqrt(3.0);
+  return {10.0 + s1 + s2, 5.0 + s1 - s2, 1.0 + s2};
+}
+
+double distance_to_fixed_point(const std::vector<double>& s) {
+  return std::max({std::abs(s[0] - 10.0), std::abs(s[1] - 5.0), std::abs(s[2] - 1.0)});
+}
+
+}  // namespace
+
+TEST(LimitCycleExtrapolation, JumpsToTheFixedPointAlongOneSlowMode) {
+  LimitCycleExtrapolation x;
+  const std::vector<double> scale{10.0, 5.0, 1.0};
+  std::vector<double> out;
+  int k = 0;
+  for (; k < 60; ++k) {
+    if (x.observe(beat(k, 0.93, 0.5, 0.3, 0.5), scale, out)) break;
+  }
+  ASSERT_LT(k, 60);
+  EXPECT_GE(k, 3);  // four beat starts at least
+  EXPECT_NEAR(x.last_ratio(), 0.93, 2e-3);  // the fast mode's remainder is in it
+  const double before = distance_to_fixed_point(beat(k, 0.93, 0.5, 0.3, 0.5));
+  const double after = distance_to_fixed_point(out);
+  std::printf("jump at beat %d: distance to the fixed point %.3g -> %.3g\n", k, before, after);
+  EXPECT_LT(after, 0.02 * before);  // without the jump: 0.93^k, i.e. ~55 more beats for a factor 50
+  // The history was cleared: the next proposal needs four new beat starts.
+  EXPECT_FALSE(x.observe(out, scale, out));
+}
+
+TEST(LimitCycleExtrapolation, NoJumpForAlternansTwoSlowModesOrALongJump) {
+  const std::vector<double> scale{10.0, 5.0, 1.0};
+  std::vector<double> out;
+  {  // period 2: the differences change sign every beat
+    LimitCycleExtrapolation x;
+    for (int k = 0; k < 40; ++k) EXPECT_FALSE(x.observe(beat(k, -0.9, 0.5, 0.3, 0.0), scale, out)) << k;
+  }
+  {  // 0.95 and 0.8, the faster one dominant at first: it jumps along the 0.8 mode first, then
+     // along the 0.95 one; the map driven with the jumps reaches 1e-6 in a third of the beats
+    auto beats_to_converge = [&](bool jumps) {
+      LimitCycleExtrapolation x;
+      double c1 = 0.05, c2 = 1.0;  // modal coordinates of s − s* along e1 (0.95) and e2 (0.8)
+      auto state = [&] { return std::vector<double>{10.0 + c1 / std::sqrt(2.0) + c2 / std::sqrt(3.0),
+                                                    5.0 + c1 / std::sqrt(2.0) - c2 / std::sqrt(3.0), 1.0 + c2 / std::sqrt(3.0)}; };
+      for (int k = 0; k < 1000; ++k) {
+        if (distance_to_fixed_point(state()) < 1e-6) return k;
+        std::vector<double> out;
+        if (jumps && x.observe(state(), scale, out)) {
+          // back to modal coordinates (the jump stays in the span of e1, e2)
+          c2 = std::sqrt(3.0) * (out[2] - 1.0);
+          c1 = std::sqrt(2.0) * (out[0] - 10.0 - c2 / std::sqrt(3.0));
+          EXPECT_NEAR(out[1], 5.0 + c1 / std::sqrt(2.0) - c2 / std::sqrt(3.0), 1e-12);
+        }
+        c1 *= 0.95, c2 *= 0.8;
+      }
+      return 1000;
+    };
+    const int plain = beats_to_converge(false), accelerated = beats_to_converge(true);
+    std::printf("two slow modes: %d beats without jumps, %d with\n", plain, accelerated);
+    EXPECT_LT(3 * accelerated, plain);
+  }
+  {  // a single slow mode, but the jump it asks for is longer than max_jump until the state is near
+    LimitCycleExtrapolationSettings s;
+    s.max_jump = 1e-3;
+    LimitCycleExtrapolation x(s);
+    int first = -1;
+    for (int k = 0; k < 200 && first < 0; ++k) {
+      if (x.observe(beat(k, 0.93, 0.5, 0.3, 0.0), scale, out)) first = k;
+    }
+    ASSERT_GE(first, 0);
+    // gain r/(1 − r) = 13.3 times the scaled change 0.5·0.07·0.93^k/√2 (entry 0) ≤ 1e-3
+    EXPECT_LE(13.3 * 0.5 * 0.07 * std::pow(0.93, first - 1) / std::sqrt(2.0) / 10.0, 1.05e-3);
+    EXPECT_GT(first, 20);
+  }
+}
