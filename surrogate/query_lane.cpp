@@ -110,7 +110,7 @@ std::vector<double> QueryLane::full_state() const {
   return s;
 }
 
-void QueryLane::jump_to(const std::vector<double>& s) {
+std::vector<double> QueryLane::set_full_state(const std::vector<double>& s) {
   std::vector<double> delta(y_.size());
   std::size_t k = 0;
   for (double& v : y_) delta[k] = s[k] - v, v = s[k], ++k;
@@ -118,12 +118,17 @@ void QueryLane::jump_to(const std::vector<double>& s) {
     for (double& v : z_[c]) v = std::clamp(s[k++], 0.0, 1.0);
     if (!prescribed_[c]) set_permissivity(c, permissivity_readout(z_[c].data()));
   }
+  loop_stretch_ = false;
+  return delta;
+}
+
+void QueryLane::jump_to(const std::vector<double>& s) {
   // The trajectory moves with the state (the jump is along the slow mode, nearly the same at the
   // previous steps): the steppers' histories are translated, not restarted, so that the jump adds no
   // implicit-Euler step's error (which kept a 1e-8 tolerance from ever being met).
+  const std::vector<double> delta = set_full_state(s);
   stepper_->translate_history(delta);
   if (loop_) loop_->translate_history(delta);
-  loop_stretch_ = false;
 }
 
 double QueryLane::stretch(std::size_t c) const {
@@ -260,18 +265,12 @@ void QueryLane::end_of_beat() {
   if (checking_jump_ && ++beats_since_jump_ == 2) {
     checking_jump_ = false;
     const double r = extrapolation_.last_ratio();
-    if (!(change < r * r * change_before_jump_)) {
+    if (!(change < r * r * change_before_jump_) && !(change < p.cycle_tolerance)) {
       // It did not (the beat map is not linear that far out, e.g. next to the alternans): back to
       // the beat start it left, steppers restarted there, and no more jumps in this query.
-      std::size_t k = 0;
-      for (double& v : y_) v = before_jump_[k++];
-      for (std::size_t c = 0; c < z_.size(); ++c) {
-        for (double& v : z_[c]) v = before_jump_[k++];
-        if (!prescribed_[c]) set_permissivity(c, permissivity_readout(z_[c].data()));
-      }
+      set_full_state(before_jump_);
       stepper_->reset();
       if (loop_) loop_->reset();
-      loop_stretch_ = false;
       start_ = before_jump_;
       extrapolation_off_ = undone = true;
       ++r_.undone_extrapolations;

@@ -68,7 +68,9 @@ class QueryLane {
   void set_permissivity(std::size_t c, double P);
   std::vector<double> full_state() const;
   /// Sets the circulation states and every z from s (full_state's layout; z clamped to [0, 1]) and
-  /// moves the steppers' histories with it (BDF2 goes on).
+  /// the chambers' permissivities; returns the change of the circulation states.
+  std::vector<double> set_full_state(const std::vector<double>& s);
+  /// set_full_state, and the steppers' histories moved with it (BDF2 goes on).
   void jump_to(const std::vector<double>& s);
   void record(double t_rel);
   void end_of_beat();
