@@ -43,6 +43,8 @@ RunOutput query_run_output(const Emulator& emulator, const QueryResult& r, const
   out.solver_statistics = {{"beats", static_cast<double>(r.beats)},
                            {"converged", r.converged ? 1.0 : 0.0},
                            {"cycle_change", r.cycle_changes.empty() ? 0.0 : r.cycle_changes.back()},
+                           {"cycle_extrapolations", static_cast<double>(r.extrapolations)},
+                           {"cycle_extrapolations_undone", static_cast<double>(r.undone_extrapolations)},
                            {"wall_seconds", r.wall_seconds},
                            {"seconds_per_beat", r.seconds_per_beat},
                            {"dt", m.dt}};
@@ -57,8 +59,12 @@ RunOutput query_run_output(const Emulator& emulator, const QueryResult& r, const
                    {"emulates", m.kind + " case " + m.case_label + " (heartemu run with the same --set reproduces it)"},
                    {"training dataset", (m.dataset.count("design_name") ? m.dataset.at("design_name") : "?") + " (design sha256 " +
                                             (m.dataset.count("design_sha256") ? m.dataset.at("design_sha256").substr(0, 12) : "?") + ")"},
-                   {"step", format_number(m.dt) + " s (latent explicit Euler, circulation implicit Euler)"},
-                   {"beats", std::to_string(r.beats) + (r.converged ? " (limit cycle reached)" : " (NOT converged)")},
+                   {"step", format_number(m.dt) + " s (latent: gated exponential update; circulation and crossbridge moments: BDF2)"},
+                   {"beats", std::to_string(r.beats) + (r.converged ? " (limit cycle reached" : " (NOT converged") +
+                                 (r.extrapolations > 0 ? "; " + std::to_string(r.extrapolations) + " jump(s) to the extrapolated limit cycle" +
+                                                             (r.undone_extrapolations > 0 ? ", " + std::to_string(r.undone_extrapolations) + " undone" : "")
+                                                       : std::string()) +
+                                 ")"},
                    {"time per heartbeat", format_number(1e3 * r.seconds_per_beat) + " ms (" +
                                               format_number(r.T_HB / std::max(r.seconds_per_beat, 1e-12)) + "x real time)"},
                    {"code version", std::string(kVersion) + " (" + kGitDescribe + ")"}};
