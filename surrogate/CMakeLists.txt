@@ -2,9 +2,9 @@
 # circulation, calibration, Sobol sensitivity, comparison (docs/emulators.md). libtorch is linked
 # privately and included only by torch_backend.cpp.
 file(GLOB HEARTEMU_SURROGATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM HEARTEMU_SURROGATE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/torch_backend.cpp)
 heartemu_add_library(heartemu_surrogate SOURCES ${HEARTEMU_SURROGATE_SOURCES}
-  LINKS heartemu_lumped heartemu_circulation heartemu_training heartemu::toml)
-target_link_libraries(heartemu_surrogate PRIVATE heartemu::torch)
+  LINKS heartemu_lumped heartemu_circulation heartemu_training heartemu::toml ${CMAKE_DL_LIBS})
 # The per-step kernels: -ffast-math lets glibc's libmvec supply SIMD tanh/exp/cbrt/atan (simd_math.cpp,
 # eliminated_chambers.cpp).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -17,8 +17,18 @@ endif()
 # heartemu_train: `heartemu train` (training/train/): datasets -> trajectories -> libtorch fit.
 # Kept apart from heartemu_training so that the ensemble tools do not link libtorch.
 heartemu_add_library(heartemu_train SOURCES
-  ${PROJECT_SOURCE_DIR}/training/train/train.cpp ${PROJECT_SOURCE_DIR}/training/train/train_torch.cpp
+  ${PROJECT_SOURCE_DIR}/training/train/train.cpp
   ${PROJECT_SOURCE_DIR}/training/train/ru_response.cpp ${PROJECT_SOURCE_DIR}/training/train/ru_oracle.cpp
   ${PROJECT_SOURCE_DIR}/training/train/permissivity_sensitivity.cpp ${PROJECT_SOURCE_DIR}/training/train/closed_loop_fit.cpp
   LINKS heartemu_surrogate heartemu_training heartemu::toml)
-target_link_libraries(heartemu_train PRIVATE heartemu::torch)
+
+# The torch module (surrogate/torch_plugin.hpp): the only code that links libtorch, loaded with
+# dlopen on first use, so that a process that neither trains nor uses --backend torch does not pay
+# libtorch's 0.61 s of start-up. It carries its own copy of the heartemu code it calls (the static
+# libraries are position-independent for it).
+add_library(heartemu_torch_plugin MODULE ${CMAKE_CURRENT_SOURCE_DIR}/torch_backend.cpp
+  ${PROJECT_SOURCE_DIR}/training/train/train_torch.cpp)
+target_compile_options(heartemu_torch_plugin PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(heartemu_torch_plugin PRIVATE heartemu_train heartemu_surrogate heartemu::torch)
+set_source_files_properties(torch_plugin.cpp PROPERTIES COMPILE_DEFINITIONS
+  "HEARTEMU_TORCH_PLUGIN_PATH=\"$<TARGET_FILE:heartemu_torch_plugin>\"")

@@ -10,6 +10,7 @@
 #include "core/hemodynamic_biomarkers.hpp"
 #include "core/text_format.hpp"
 #include "fom/circulation/circulation_parameters.hpp"
+#include "surrogate/torch_plugin.hpp"
 #include "fom/circulation/time_integration.hpp"
 #include "fom/lumped/lumped_driver.hpp"
 #include "surrogate/emulator_loop.hpp"
@@ -24,10 +25,12 @@ Backend parse_backend(const std::string& name) {
   throw InputError("--backend: expected eigen or torch, got \"" + name + "\"");
 }
 
-std::unique_ptr<LatentRate> make_torch_latent_rate(const ChamberNet& net);  // torch_backend.cpp
-
 std::unique_ptr<LatentRate> make_latent_rate(const ChamberNet& net, Backend backend) {
-  if (backend == Backend::torch) return make_torch_latent_rate(net);
+  if (backend == Backend::torch) {  // torch_backend.cpp, in the torch module (torch_plugin.hpp)
+    using Make = LatentRate* (*)(const ChamberNet*);
+    static const auto make = reinterpret_cast<Make>(torch_plugin_symbol("heartemu_torch_latent_rate"));
+    return std::unique_ptr<LatentRate>(make(&net));
+  }
   return std::make_unique<ExportedLatentRate>(net);
 }
 

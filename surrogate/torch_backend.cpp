@@ -1,12 +1,11 @@
 // The libtorch inference path of the latent rate N(u) (emulator_model.hpp). The only translation
-// unit of the query path that includes torch headers: it compiles slowly.
+// unit of the query path that includes torch headers: it compiles slowly, and it is built into the
+// torch module (torch_plugin.hpp), entry point heartemu_torch_latent_rate.
 #include <torch/torch.h>
 
 #include "surrogate/emulator_run.hpp"
 
 namespace heartemu::surrogate {
-
-namespace {
 
 class TorchLatentRate final : public LatentRate {
  public:
@@ -33,10 +32,9 @@ class TorchLatentRate final : public LatentRate {
   std::vector<torch::Tensor> W_, b_;
 };
 
-}  // namespace
-
-std::unique_ptr<LatentRate> make_torch_latent_rate(const ChamberNet& net) {
-  return std::make_unique<TorchLatentRate>(net);
-}
-
 }  // namespace heartemu::surrogate
+
+/// A new TorchLatentRate of *net (the caller owns it; deleted through LatentRate's virtual destructor).
+extern "C" heartemu::surrogate::LatentRate* heartemu_torch_latent_rate(const heartemu::surrogate::ChamberNet* net) {
+  return new heartemu::surrogate::TorchLatentRate(*net);
+}

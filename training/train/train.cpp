@@ -18,6 +18,7 @@
 #include "surrogate/compare.hpp"
 #include "surrogate/emulator_run.hpp"
 #include "surrogate/query_parallel.hpp"
+#include "surrogate/torch_plugin.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "surrogate/latent_chamber.hpp"
 #include "training/dataset.hpp"
@@ -188,6 +189,16 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
 }
 
 TrainSpec load_train_spec(const std::string& path) { return parse_train_spec(read_text_file(path), path); }
+
+TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& progress, const std::string& checkpoint_path,
+                         bool sensitivity_chambers_only) {
+  // train_torch.cpp, in the torch module (surrogate/torch_plugin.hpp)
+  using Fit = void (*)(const TrainSpec*, TrainingSet*, std::ostream*, const std::string*, bool, TrainReport*);
+  static const auto fit = reinterpret_cast<Fit>(surrogate::torch_plugin_symbol("heartemu_torch_fit_chambers"));
+  TrainReport report;
+  fit(&spec, &set, &progress, &checkpoint_path, sensitivity_chambers_only, &report);
+  return report;
+}
 
 namespace {
 

@@ -1,5 +1,6 @@
 // The libtorch part of `heartemu train` (train.hpp): rollout of the latent ODE through time and its
-// fit by Adam then L-BFGS. The only training translation unit that includes torch headers.
+// fit by Adam then L-BFGS. The only training translation unit that includes torch headers; built
+// into the torch module (surrogate/torch_plugin.hpp), entry point heartemu_torch_fit_chambers.
 #include <torch/torch.h>
 
 #include <chrono>
@@ -163,8 +164,8 @@ Batch gather(const ChamberTrajectories& tr, const std::vector<int>& split, int w
 
 }  // namespace
 
-TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& progress, const std::string& checkpoint_path,
-                         bool sensitivity_chambers_only) {
+TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ostream& progress,
+                               const std::string& checkpoint_path, bool sensitivity_chambers_only) {
   const auto start = std::chrono::steady_clock::now();
   torch::set_num_threads(1);
   TrainReport report;
@@ -313,3 +314,11 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
 }
 
 }  // namespace heartemu::training
+
+/// fit_chambers (train.hpp) for the main program, which does not link libtorch; exceptions cross
+/// the call (one compiler, one C++ runtime).
+extern "C" void heartemu_torch_fit_chambers(const heartemu::training::TrainSpec* spec, heartemu::training::TrainingSet* set,
+                                            std::ostream* progress, const std::string* checkpoint_path,
+                                            bool sensitivity_chambers_only, heartemu::training::TrainReport* report) {
+  *report = heartemu::training::fit_chambers_torch(*spec, *set, *progress, *checkpoint_path, sensitivity_chambers_only);
+}
