@@ -55,6 +55,7 @@ endif()
 if(TARGET heartemu_surrogate)
   add_executable(emulator_benchmark emulator_benchmark.cpp)
   target_link_libraries(emulator_benchmark PRIVATE heartemu_surrogate heartemu_lumped benchmark::benchmark)
+  add_dependencies(emulator_benchmark heartemu_torch_plugin)  # its torch-backend case loads the module
   target_compile_options(emulator_benchmark PRIVATE -Wall -Wextra)
   target_compile_definitions(emulator_benchmark PRIVATE HEARTEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

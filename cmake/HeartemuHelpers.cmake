@@ -21,6 +21,10 @@ function(heartemu_add_gtest name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE
     HEARTEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HEARTEMU_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # A test of the emulator or of training may load the torch module (surrogate/torch_plugin.hpp).
+  if(TARGET heartemu_torch_plugin AND ("heartemu_surrogate" IN_LIST ARG_LINKS OR "heartemu_train" IN_LIST ARG_LINKS))
+    add_dependencies(${name} heartemu_torch_plugin)
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
