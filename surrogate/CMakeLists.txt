@@ -1,6 +1,6 @@
 # heartemu_surrogate: emulator models (latent neural ODE chambers), queries with the live 0D
-# circulation, calibration, Sobol sensitivity, comparison (docs/emulators.md). libtorch is linked
-# privately and included only by torch_backend.cpp.
+# circulation, calibration, Sobol sensitivity, comparison (docs/emulators.md). It does not link
+# libtorch: torch_backend.cpp is built into the torch module below.
 file(GLOB HEARTEMU_SURROGATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM HEARTEMU_SURROGATE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/torch_backend.cpp)
 heartemu_add_library(heartemu_surrogate SOURCES ${HEARTEMU_SURROGATE_SOURCES}
@@ -15,7 +15,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 # heartemu_train: `heartemu train` (training/train/): datasets -> trajectories -> libtorch fit.
-# Kept apart from heartemu_training so that the ensemble tools do not link libtorch.
+# Kept apart from heartemu_training (the ensemble tools); its libtorch fit is in the torch module.
 heartemu_add_library(heartemu_train SOURCES
   ${PROJECT_SOURCE_DIR}/training/train/train.cpp
   ${PROJECT_SOURCE_DIR}/training/train/ru_response.cpp ${PROJECT_SOURCE_DIR}/training/train/ru_oracle.cpp
