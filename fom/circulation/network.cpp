@@ -146,6 +146,7 @@ Network::Network(NetworkDescription description, std::vector<NodeParameters> nod
     if (!model) throw std::invalid_argument("null chamber model for " + name);
     nodes_[i].model = model;
     nodes_[i].model_offset = static_cast<int>(state_names_.size());
+    nodes_[i].model_outputs = model->output_names().size();
     for (const auto& s : model->state_names()) state_names_.push_back(name + "." + s);
   }
 }
@@ -169,7 +170,7 @@ void Network::model_outputs(double t, const double* y, double* values) const {
   for (const NodeData& node : nodes_) {
     if (!node.model) continue;
     node.model->outputs(t, y[node.state], y + node.model_offset, values);
-    values += node.model->output_names().size();
+    values += node.model_outputs;
   }
 }
 

@@ -143,6 +143,7 @@ class Network {
     int state = -1;
     std::shared_ptr<const ChamberModel> model;  ///< chambers only; null = elastance
     int model_offset = -1;                      ///< first internal state of the model
+    std::size_t model_outputs = 0;              ///< model->output_names().size() (they build strings)
   };
   struct BranchData {
     BranchKind kind;
