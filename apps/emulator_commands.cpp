@@ -122,10 +122,10 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     }
     const surrogate::Backend backend = surrogate::parse_backend(o.backend);
     const std::string dir = default_out(o.out_dir, "query", o.model);
+    surrogate::QueryOptions options;
+    options.extrapolate_limit_cycle = !o.no_cycle_extrapolation;
     if (o.samples.empty()) {
       const surrogate::Emulator emulator(model, backend);
-      surrogate::QueryOptions options;
-      options.extrapolate_limit_cycle = !o.no_cycle_extrapolation;
       const surrogate::QueryResult r = emulator.query(o.overrides, options);
       for (const auto& w : r.warnings) err << "heartemu: warning: " << w << "\n";
       try {
@@ -162,8 +162,6 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     }
     const surrogate::Emulator emulator(model, backend);
     std::vector<std::string> errors;
-    surrogate::QueryOptions options;
-    options.extrapolate_limit_cycle = !o.no_cycle_extrapolation;
     const std::vector<surrogate::QueryResult> results = surrogate::query_in_parallel(emulator, sets, threads, errors, options);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<std::string> names;

@@ -10,12 +10,12 @@
 #include "core/hemodynamic_biomarkers.hpp"
 #include "core/text_format.hpp"
 #include "fom/circulation/circulation_parameters.hpp"
-#include "surrogate/torch_plugin.hpp"
 #include "fom/circulation/time_integration.hpp"
 #include "fom/lumped/lumped_driver.hpp"
 #include "surrogate/emulator_loop.hpp"
 #include "surrogate/latent_chamber.hpp"
 #include "surrogate/query_lane.hpp"
+#include "surrogate/torch_plugin.hpp"
 
 namespace heartemu::surrogate {
 

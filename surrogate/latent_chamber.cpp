@@ -11,6 +11,10 @@ double mean_calcium(const ChamberQuery& q, double t) {
   return c / static_cast<double>(q.segment_times.size());
 }
 
+void segment_calcium(const ChamberQuery& q, double t, double* c) {
+  for (std::size_t i = 0; i < q.segment_times.size(); ++i) c[i] = (*q.calcium)(t - q.segment_times[i]);
+}
+
 double quasi_steady_permissivity(const ChamberQuery& q, const double* segment_calcium, double lambda) {
   const double inverse_Kd = 1.0 / cell::rdq20_calcium_dissociation(q.rdq20.SL0 * lambda, q.rdq20);
   const std::size_t n = q.segment_times.size();
@@ -23,8 +27,8 @@ void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, doub
   u[net.latent] = calcium_drive(net, q, mean_calcium(q, t), lambda);
   if (net.steady_input) {
     std::vector<double> c(q.segment_times.size());
-    for (std::size_t i = 0; i < c.size(); ++i) c[i] = (*q.calcium)(t - q.segment_times[i]);
-    u[net.latent + 1] = quasi_steady_permissivity(q, c.data(), net.steady_reference ? 1.0 : lambda);
+    segment_calcium(q, t, c.data());
+    u[net.latent + 1] = steady_input(net, q, c.data(), lambda);
   }
   known_inputs(net, q, t, T_HB, u + net.latent + net.drive_size());
 }

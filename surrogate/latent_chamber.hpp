@@ -50,8 +50,14 @@ inline double raw_calcium_drive(const ChamberQuery& q, double c_mean, double lam
 inline double calcium_drive(const ChamberNet& net, const ChamberQuery& q, double c_mean, double lambda) {
   return std::min(raw_calcium_drive(q, c_mean, lambda) / net.drive_scale, 1.5);
 }
-/// mean_i P_ss(c_i / K_d(SL0 λ)) over the segments, c_i = [Ca2+]_i(t − t_i) given [µM] (q.steady set).
+/// c_i = [Ca2+]_i(t − t_i) of every segment [µM] into c (segment_times.size() entries).
+void segment_calcium(const ChamberQuery& q, double t, double* c);
+/// mean_i P_ss(c_i / K_d(SL0 λ)) over the segments, c_i from segment_calcium (q.steady set).
 double quasi_steady_permissivity(const ChamberQuery& q, const double* segment_calcium, double lambda);
+/// The network's quasi-steady input: quasi_steady_permissivity at λ, or at λ = 1 for steady_reference.
+inline double steady_input(const ChamberNet& net, const ChamberQuery& q, const double* segment_calcium, double lambda) {
+  return quasi_steady_permissivity(q, segment_calcium, net.steady_reference ? 1.0 : lambda);
+}
 /// Fills x (known_size() entries: harmonics, activation features, θ̂) at time t.
 void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double* x);
 /// Fills u[latent ..] (d, P_ss when net.steady_input, then the known inputs x) at time t and fibre

@@ -59,8 +59,7 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
     for (int n = 0; n < steps_; ++n) {
       known_inputs(net, q, n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + net.drive_size()]);
       calcium_[c][n] = mean_calcium(q, n * dt_);
-      if (!net.steady_input) continue;
-      for (std::size_t i = 0; i < segments; ++i) segment_calcium_[c][n * segments + i] = (*q.calcium)(n * dt_ - q.segment_times[i]);
+      if (net.steady_input) segment_calcium(q, n * dt_, &segment_calcium_[c][n * segments]);
     }
     z_[c].assign(net.latent, 0.0);
     set_permissivity(c, prescribed_[c] ? options_.prescribed_permissivity(
@@ -144,8 +143,7 @@ void QueryLane::network_input(std::size_t c, double* u, int stride) const {
   const double lambda = stretch(c);
   u[m * stride] = calcium_drive(net, q, calcium_[c][n_], lambda);
   if (net.steady_input) {
-    u[(m + 1) * stride] = quasi_steady_permissivity(q, &segment_calcium_[c][static_cast<std::size_t>(n_) * q.segment_times.size()],
-                                                    net.steady_reference ? 1.0 : lambda);
+    u[(m + 1) * stride] = steady_input(net, q, &segment_calcium_[c][static_cast<std::size_t>(n_) * q.segment_times.size()], lambda);
   }
   for (int j = m + net.drive_size(); j < n_in; ++j) u[j * stride] = row[j];
 }

@@ -6,6 +6,7 @@
 #include "surrogate/emulator_run.hpp"
 
 namespace heartemu::surrogate {
+namespace {
 
 class TorchLatentRate final : public LatentRate {
  public:
@@ -32,6 +33,7 @@ class TorchLatentRate final : public LatentRate {
   std::vector<torch::Tensor> W_, b_;
 };
 
+}  // namespace
 }  // namespace heartemu::surrogate
 
 /// A new TorchLatentRate of *net (the caller owns it; deleted through LatentRate's virtual destructor).

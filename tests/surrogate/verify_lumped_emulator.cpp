@@ -68,39 +68,39 @@ void check(const Comparison& c, double volume_pressure_limit, double flow_limit)
 
 Emulator shipped() { return Emulator(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json")); }
 
+/// The shipped emulator against the FOM on the periodic samples of models/<file>.
+std::vector<RunPair> shipped_pairs(const std::string& file) {
+  return pairs_from_export(shipped(), std::string(HEARTEMU_SOURCE_DIR) + "/models/" + file);
+}
+
 }  // namespace
 
 TEST(LumpedEmulator, HeldOutErrorsWithinTheIssueLimits) {
-  const Emulator e = shipped();
-  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_test.csv");
+  const auto pairs = shipped_pairs("lumped_emulator_test.csv");
   ASSERT_GE(pairs.size(), 20u);  // the issue's 20 held-out samples (28 periodic of 30)
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 
 TEST(LumpedEmulator, SecondHeldOutSetWithinTheIssueLimits) {
-  const Emulator e = shipped();
-  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_confirm.csv");
+  const auto pairs = shipped_pairs("lumped_emulator_confirm.csv");
   ASSERT_GE(pairs.size(), 20u);  // 29 periodic of 30
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 
 TEST(LumpedEmulator, ThirdHeldOutSetWithinTheIssueLimits) {
-  const Emulator e = shipped();
-  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_third.csv");
+  const auto pairs = shipped_pairs("lumped_emulator_third.csv");
   ASSERT_GE(pairs.size(), 20u);  // 28 periodic of 30
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 
 TEST(LumpedEmulator, FourthHeldOutSetWithinTheIssueLimits) {
-  const Emulator e = shipped();
-  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_fourth.csv");
+  const auto pairs = shipped_pairs("lumped_emulator_fourth.csv");
   ASSERT_EQ(pairs.size(), 30u);  // 30 periodic of 30
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {
-  const Emulator e = shipped();
-  const auto pairs = pairs_from_export(e, std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_live0d.csv");
+  const auto pairs = shipped_pairs("lumped_emulator_live0d.csv");
   ASSERT_EQ(pairs.size(), 4u);
   check(compare_pairs(pairs), 0.05, 0.05);
 }

@@ -15,9 +15,9 @@
 #include "core/text_format.hpp"
 #include "fom/circulation/circulation_parameters.hpp"
 #include "surrogate/emulator_run.hpp"
-#include "surrogate/query_parallel.hpp"
 #include "surrogate/emulator_setup.hpp"
 #include "surrogate/latent_chamber.hpp"
+#include "surrogate/query_parallel.hpp"
 
 namespace heartemu::training {
 
