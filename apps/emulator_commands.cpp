@@ -162,6 +162,7 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     }
     const surrogate::Emulator emulator(model, backend);
     std::vector<std::string> errors;
+    options.case_text = false;  // (the rows are the biomarkers)
     const std::vector<surrogate::QueryResult> results = surrogate::query_in_parallel(emulator, sets, threads, errors, options);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<std::string> names;

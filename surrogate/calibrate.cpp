@@ -177,6 +177,7 @@ CalibrationResult calibrate(const Emulator& emulator, const CalibrationSpec& spe
   CalibrationResult result;
   std::vector<double> warm;
   QueryOptions opts;
+  opts.case_text = false;
   auto misfit = [&](const std::vector<double>& x) {
     opts.initial_state = warm;
     QueryResult q;

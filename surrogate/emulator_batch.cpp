@@ -56,11 +56,11 @@ std::vector<QueryResult> Emulator::query_batch(const std::vector<std::vector<std
       try {
         std::unique_ptr<QueryLane> lane;
         try {
-          lane = std::make_unique<QueryLane>(model_, overrides[i], o);
+          lane = std::make_unique<QueryLane>(model_, overrides[i], o, cases_.get());
         } catch (const InputError&) {
           if (o.initial_state.empty()) throw;
           o.initial_state.clear();  // (another circulation layout: the warm state does not fit) cold
-          lane = std::make_unique<QueryLane>(model_, overrides[i], o);
+          lane = std::make_unique<QueryLane>(model_, overrides[i], o, cases_.get());
         }
         if (!lane->done() && lane->loop()) {
           if (!batch) batch = std::make_unique<EmulatorLoopBatch>(*lane->loop());

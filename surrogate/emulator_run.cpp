@@ -36,12 +36,13 @@ std::unique_ptr<LatentRate> make_latent_rate(const ChamberNet& net, Backend back
 
 Emulator::Emulator(EmulatorModel model, Backend backend) : model_(std::move(model)), backend_(backend) {
   for (const auto& c : model_.chambers) rates_.push_back(make_latent_rate(c, backend));
+  cases_ = std::make_unique<EmulatedCaseBuilder>(model_);
 }
 Emulator::~Emulator() = default;
 Emulator::Emulator(Emulator&&) noexcept = default;
 
 QueryResult Emulator::query(const std::vector<std::string>& overrides, const QueryOptions& options) const {
-  QueryLane lane(model_, overrides, options);
+  QueryLane lane(model_, overrides, options, cases_.get());
   run(lane);
   return lane.result();
 }

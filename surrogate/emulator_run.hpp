@@ -77,9 +77,13 @@ struct QueryOptions {
   /// unchanged (a beat after the jump must change the state by less than circulation.cycle_tolerance).
   /// Not with prescribed_permissivity (whose own state would not follow the jump).
   bool extrapolate_limit_cycle = true;
+  /// Fill QueryResult::resolved_case_text (the output contract's case.toml; ~0.1 ms per query that
+  /// rows of a batch do not need).
+  bool case_text = true;
 };
 
 class QueryLane;
+class EmulatedCaseBuilder;
 
 /// A loaded emulator, ready to answer queries (thread-compatible: one query at a time per object).
 class Emulator {
@@ -108,6 +112,7 @@ class Emulator {
   EmulatorModel model_;
   Backend backend_ = Backend::eigen;
   std::vector<std::unique_ptr<LatentRate>> rates_;
+  std::unique_ptr<EmulatedCaseBuilder> cases_;  ///< the base case parsed once (emulator_setup.hpp)
 };
 
 /// The output contract of a query (biomarkers.json, series.csv, run.h5, report.html via

@@ -10,15 +10,25 @@
 namespace heartemu::surrogate {
 
 namespace {
-RawCase raw_case(const EmulatorModel& model, const std::vector<std::string>& overrides) {
+RawCase base_case(const EmulatorModel& model) {
   if (model.kind != "lumped") throw InputError("emulator " + model.name + ": kind \"" + model.kind + "\" is not supported");
-  RawCase raw = parse_case_text(model.base_case, model.case_label);
+  return parse_case_text(model.base_case, model.case_label);
+}
+
+RawCase with_overrides(const EmulatorModel& model, RawCase raw, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) raw.apply_override(o);
   if (raw.kind != model.kind) {
     throw InputError(raw.label() + ": kind: expected \"" + model.kind + "\", got \"" + raw.kind + "\"");
   }
   return raw;
 }
+
+RawCase raw_case(const EmulatorModel& model, const std::vector<std::string>& overrides) {
+  return with_overrides(model, base_case(model), overrides);
+}
+
+EmulatedCase emulated_case_from(const EmulatorModel& model, const RawCase& raw, const ParameterRegistry& registry,
+                                bool case_text);
 }  // namespace
 
 ParameterRegistry emulated_registry(const EmulatorModel& model) {
@@ -32,10 +42,31 @@ EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::st
   const RawCase raw = raw_case(model, overrides);
   ParameterRegistry registry;
   lumped::declare_lumped_parameters(raw, registry);
+  return emulated_case_from(model, raw, registry, true);
+}
+
+EmulatedCaseBuilder::EmulatedCaseBuilder(const EmulatorModel& model) : base_(base_case(model)) {}
+
+EmulatedCase EmulatedCaseBuilder::build(const EmulatorModel& model, const std::vector<std::string>& overrides,
+                                        bool case_text) {
+  const RawCase raw = with_overrides(model, base_, overrides);
+  const std::string layout = lumped::registry_layout(raw);
+  auto it = registries_.find(layout);
+  if (it == registries_.end()) {
+    ParameterRegistry registry;
+    lumped::declare_lumped_parameters(raw, registry);
+    it = registries_.emplace(layout, std::move(registry)).first;
+  }
+  return emulated_case_from(model, raw, it->second, case_text);
+}
+
+namespace {
+EmulatedCase emulated_case_from(const EmulatorModel& model, const RawCase& raw, const ParameterRegistry& registry,
+                                bool case_text) {
   const ParameterValues values = resolve_case(raw, registry);
   EmulatedCase ec;
   ec.setup = lumped::read_lumped_setup(raw, values);
-  ec.resolved_case_text = resolved_case_text(model.kind, registry, values);
+  if (case_text) ec.resolved_case_text = resolved_case_text(model.kind, registry, values);
   numeric_parameter_vector(registry, values, ec.parameter_names, ec.parameter_values);
   for (const auto& in : model.inputs) {
     const double v = values.real(in.key);
@@ -88,5 +119,6 @@ EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::st
   }
   return ec;
 }
+}  // namespace
 
 }  // namespace heartemu::surrogate

@@ -29,6 +29,21 @@ struct EmulatedCase {
 /// the case is not of the model's kind.
 EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::string>& overrides);
 
+/// emulated_case for many queries of one model: the base case is parsed once and the registry is
+/// declared once per layout (lumped::registry_layout), which is ~0.2 ms of each query's ~1 ms of
+/// set-up. The same result as emulated_case; resolved_case_text is left empty when `case_text` is
+/// false (batch rows do not need it). `model` must be the one the builder was made for. Not
+/// thread-safe: one per thread (each Emulator has its own).
+class EmulatedCaseBuilder {
+ public:
+  explicit EmulatedCaseBuilder(const EmulatorModel& model);
+  EmulatedCase build(const EmulatorModel& model, const std::vector<std::string>& overrides, bool case_text = true);
+
+ private:
+  RawCase base_;
+  std::map<std::string, ParameterRegistry> registries_;  ///< by layout
+};
+
 /// The registry of the model's kind for its base case (keys, units, ranges, meanings).
 ParameterRegistry emulated_registry(const EmulatorModel& model);
 

@@ -10,10 +10,11 @@
 
 namespace heartemu::surrogate {
 
-QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>& overrides, const QueryOptions& options)
+QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>& overrides, const QueryOptions& options,
+                     EmulatedCaseBuilder* cases)
     : model_(model), options_(options), wall_start_(std::chrono::steady_clock::now()) {
   r_.overrides = overrides;
-  ec_ = emulated_case(model_, overrides);
+  ec_ = cases ? cases->build(model_, overrides, options_.case_text) : emulated_case(model_, overrides);
   r_.resolved_case_text = ec_.resolved_case_text;
   r_.parameter_names = ec_.parameter_names;
   r_.parameter_values = ec_.parameter_values;

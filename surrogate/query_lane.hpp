@@ -24,8 +24,10 @@ namespace heartemu::surrogate {
 
 class QueryLane {
  public:
-  /// Resolves the case (InputError for a bad override) and sets up the first step.
-  QueryLane(const EmulatorModel& model, const std::vector<std::string>& overrides, const QueryOptions& options);
+  /// Resolves the case (InputError for a bad override; with `cases`, the builder of this model,
+  /// whose parsed base case and registries it reuses) and sets up the first step.
+  QueryLane(const EmulatorModel& model, const std::vector<std::string>& overrides, const QueryOptions& options,
+            EmulatedCaseBuilder* cases = nullptr);
   QueryLane(const QueryLane&) = delete;
   QueryLane& operator=(const QueryLane&) = delete;
 

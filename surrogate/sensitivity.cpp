@@ -87,7 +87,9 @@ SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpe
     const std::size_t end = std::min(sets.size(), begin + kChunk);
     const std::vector<std::vector<std::string>> chunk(sets.begin() + begin, sets.begin() + end);
     std::vector<std::string> errors;
-    const std::vector<QueryResult> results = query_in_parallel(emulator, chunk, threads, errors);
+    QueryOptions options;
+    options.case_text = false;
+    const std::vector<QueryResult> results = query_in_parallel(emulator, chunk, threads, errors, options);
     for (std::size_t k = 0; k < results.size(); ++k) {
       if (!errors[k].empty()) throw SolverError("sensitivity: query " + std::to_string(begin + k + 1) + ": " + errors[k]);
       for (const auto& [name, v] : results[k].biomarkers) values[name].push_back(v);

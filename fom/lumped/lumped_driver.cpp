@@ -250,6 +250,13 @@ void declare_lumped_parameters(const RawCase& raw, ParameterRegistry& registry) 
   bind_all(declare, raw, unused);
 }
 
+std::string registry_layout(const RawCase& raw) {
+  // Exactly what bind_all reads from the raw case.
+  std::string vset, aset;
+  lumped_set_names(raw, vset, aset);
+  return raw.text_or(circulation::kNetworkKey, "closed_loop") + "|" + vset + "|" + aset;
+}
+
 LumpedSetup read_lumped_setup(const RawCase& raw, const ParameterValues& values) {
   LumpedSetup s;
   s.description = lumped_network(raw);

@@ -34,6 +34,9 @@ struct LumpedSetup {
 
 /// Declares the lumped kind's keys for a raw case (used by the case kind and by lumped_setup).
 void declare_lumped_parameters(const RawCase& raw, ParameterRegistry& registry);
+/// What the declared keys depend on (the circulation network and the chambers' RDQ20 set names):
+/// cases with the same layout declare the same registry (lets a caller declare it once).
+std::string registry_layout(const RawCase& raw);
 /// Reads a resolved lumped case.
 LumpedSetup read_lumped_setup(const RawCase& raw, const ParameterValues& values);
 /// Parses `case_text` (a TOML case of kind "lumped"), applies `overrides` ("key=value"), validates

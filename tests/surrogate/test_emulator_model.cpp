@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "fom/lumped/one_fibre.hpp"
 #include "surrogate/emulator_run.hpp"
+#include "surrogate/emulator_setup.hpp"
 #include "surrogate/latent_chamber.hpp"
 #include "synthetic_model.hpp"
 
@@ -111,4 +112,25 @@ TEST(EmulatorQuery, ValidatesOverridesAndReportsInputs) {
   EXPECT_TRUE(std::isfinite(q.biomarkers.at("SV_LV")));
   EXPECT_THROW(e.query({"lumped.rdq20.Kof=4"}), InputError);  // unknown key, as heartemu run
   EXPECT_THROW(e.query({"circulation.T_HB=0.8005"}), InputError);  // not a multiple of dt
+}
+
+// The builder that queries share (base case parsed once, one registry per layout) gives what the
+// one-off emulated_case gives, also when an override changes the layout (another RDQ20 set: other
+// defaults of lumped.rdq20.*) and back; a bad override is still an InputError.
+TEST(EmulatorQuery, CaseBuilderEqualsTheOneOffEmulatedCase) {
+  const EmulatorModel m = synthetic::synthetic_model();
+  EmulatedCaseBuilder builder(m);
+  const std::vector<std::vector<std::string>> queries = {
+      {"circulation.R_AR_SYS=0.6"}, {"lumped.rdq20_set=B"}, {"lumped.rdq20.Koff=4.5"}, {"lumped.rdq20_set=B", "lumped.rdq20.Koff=4.5"}};
+  for (const auto& ov : queries) {
+    const EmulatedCase a = emulated_case(m, ov), b = builder.build(m, ov);
+    EXPECT_EQ(a.resolved_case_text, b.resolved_case_text);
+    EXPECT_EQ(a.parameter_names, b.parameter_names);
+    EXPECT_EQ(a.parameter_values, b.parameter_values);
+    EXPECT_EQ(a.inputs, b.inputs);
+    EXPECT_EQ(builder.build(m, ov, false).resolved_case_text, "");
+  }
+  EXPECT_NE(emulated_case(m, {"lumped.rdq20_set=B"}).resolved_case_text, emulated_case(m, {}).resolved_case_text);
+  EXPECT_THROW(builder.build(m, {"lumped.rdq20.Kof=4"}), InputError);
+  EXPECT_THROW(builder.build(m, {"lumped.rdq20_set=F"}), InputError);
 }
