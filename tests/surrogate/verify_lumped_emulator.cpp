@@ -10,6 +10,8 @@
 //                                      candidate fits; evaluated with the candidate and the shipped model
 //   models/lumped_emulator_fourth.csv  a fourth (lumped_emulator_fourth.toml, seed 7011; 30 of 30 periodic),
 //                                      drawn in session 14 before that session's candidates were trained
+//   models/lumped_emulator_fifth.csv   a fifth (lumped_emulator_fifth.toml, seed 7019; 28 of 30 periodic),
+//                                      drawn in session 15 before that session's candidates were trained
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
 // STATUS: the format-2 model (learned RU permissivity, exact crossbridges, fitted with the biomarker
 // term, then the two-layer closed-loop fit) meets the live-0D limits and every limit on the second,
@@ -96,6 +98,12 @@ TEST(LumpedEmulator, ThirdHeldOutSetWithinTheIssueLimits) {
 TEST(LumpedEmulator, FourthHeldOutSetWithinTheIssueLimits) {
   const auto pairs = shipped_pairs("lumped_emulator_fourth.csv");
   ASSERT_EQ(pairs.size(), 30u);  // 30 periodic of 30
+  check(compare_pairs(pairs), 0.02, 0.05);
+}
+
+TEST(LumpedEmulator, FifthHeldOutSetWithinTheIssueLimits) {
+  const auto pairs = shipped_pairs("lumped_emulator_fifth.csv");
+  ASSERT_EQ(pairs.size(), 28u);  // 28 periodic of 30
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 
