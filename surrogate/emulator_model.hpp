@@ -19,7 +19,7 @@
 /// of Regazzoni, Dedè, Quarteroni, CMAME 370:113268 (2020).
 ///
 /// The learned part, per chamber, on the fixed step dt:
-///   [o_a, o_k] = N(z_n, u_n),   u_n = [z_n, min(d_n/d_s, 1.5), sin/cos(2πk φ_n), e_j(t_n), θ̂]
+///   [o_a, o_k] = N(z_n, u_n),   u_n = [z_n, min(d_n/d_s, 1.5) (or log(1 + d_n/d_s)), sin/cos(2πk φ_n), e_j(t_n), θ̂]
 ///   z_{n+1,i} = z_{n,i} + (1 − exp(−k_i dt)) (a_i − z_{n,i}),  a = σ(o_a),  k = softplus(o_k)/τ
 ///   P̄_n = z_{n,0}
 /// a gated (continuous-time GRU-like) update: each latent state relaxes toward a target a_i ∈ (0, 1)
@@ -93,6 +93,10 @@ struct ChamberNet {
   /// a known function of time and the stretch reaches the network through d alone.
   bool steady_reference = false;
   double drive_scale = 1.0;              ///< d_s, the largest c̄/K_d of the training set [-]
+  /// true: the drive input is log(1 + d/d_s), no cap (keeps the calcium peak, where the RU are
+  /// near saturation, visible without squeezing the steep range d ≈ 0.5–1); false: min(d/d_s, 1.5)
+  /// (models written before it: absent in the file).
+  bool log_drive = false;
   double permissivity_scale = 1.0;       ///< largest P̄ of the training set [-] (diagnostic)
   double time_scale = 0.05;              ///< τ [s]
   std::vector<DenseLayer> layers;        ///< hidden (tanh) ..., output (linear, 2·latent rows: o_a, o_k)

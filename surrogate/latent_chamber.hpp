@@ -45,10 +45,11 @@ double mean_calcium(const ChamberQuery& q, double t);
 inline double raw_calcium_drive(const ChamberQuery& q, double c_mean, double lambda) {
   return c_mean / cell::rdq20_calcium_dissociation(q.rdq20.SL0 * lambda, q.rdq20);
 }
-/// min(d/d_s, 1.5): the normalized calcium drive, bounded half again above the training set's
-/// largest value d_s (no extrapolation beyond).
+/// The network's drive input: min(d/d_s, 1.5), bounded half again above d_s (no extrapolation
+/// beyond), or log(1 + d/d_s) with ChamberNet::log_drive.
 inline double calcium_drive(const ChamberNet& net, const ChamberQuery& q, double c_mean, double lambda) {
-  return std::min(raw_calcium_drive(q, c_mean, lambda) / net.drive_scale, 1.5);
+  const double x = raw_calcium_drive(q, c_mean, lambda) / net.drive_scale;
+  return net.log_drive ? std::log1p(x) : std::min(x, 1.5);
 }
 /// c_i = [Ca2+]_i(t − t_i) of every segment [µM] into c (segment_times.size() entries).
 void segment_calcium(const ChamberQuery& q, double t, double* c);

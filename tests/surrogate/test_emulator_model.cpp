@@ -134,3 +134,27 @@ TEST(EmulatorQuery, CaseBuilderEqualsTheOneOffEmulatedCase) {
   EXPECT_THROW(builder.build(m, {"lumped.rdq20.Kof=4"}), InputError);
   EXPECT_THROW(builder.build(m, {"lumped.rdq20_set=F"}), InputError);
 }
+
+// The log form of the drive input (ChamberNet::log_drive): u = log(1 + d/d_s) with no cap, where the
+// capped form stops at 1.5 d_s; the flag survives a save/load round trip and an old file (no key)
+// loads as capped.
+TEST(EmulatorModel, LogDriveInputAndRoundTrip) {
+  EmulatorModel m = synthetic::synthetic_model();
+  ChamberNet& net = m.chambers[0];
+  const EmulatedCase ec = emulated_case(m, {});
+  const ChamberQuery& q = ec.queries[0];
+  const double lambda = 1.05;
+  const double d = raw_calcium_drive(q, 3.0, lambda);  // [Ca] = 3 µM: far above K_d
+  net.drive_scale = d / 4.0;
+  EXPECT_DOUBLE_EQ(calcium_drive(net, q, 3.0, lambda), 1.5);  // capped at 1.5
+  net.log_drive = true;
+  EXPECT_NEAR(calcium_drive(net, q, 3.0, lambda), std::log(5.0), 1e-14);
+  EXPECT_NEAR(calcium_drive(net, q, 0.0, lambda), 0.0, 1e-300);
+  const std::string path = temp_path("log_drive.json");
+  save_model(path, m);
+  const EmulatorModel back = load_model(path);
+  EXPECT_TRUE(back.chambers[0].log_drive);
+  EXPECT_FALSE(back.chambers[1].log_drive);
+  EXPECT_FALSE(synthetic::synthetic_model().chambers[0].log_drive);
+  EXPECT_EQ(model_json(back), model_json(m));
+}

@@ -425,3 +425,38 @@ TEST(Train, SteadyInputFromTheSpec) {
   bad.replace(bad.find("[emulator]"), 10, "[emulator]\nsteady_input_stretch = \"instant\"");
   EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
 }
+
+// The drive's form and scale from the spec, per chamber ([chambers.X] drive_form, drive_scale over
+// [emulator]): the log form's input is exactly log(1 + d/d_s) of the same drive d that the capped
+// form at the training maximum (the default, d_s = max d, so no cap) gives as d/d_s.
+TEST(Train, DriveFormFromTheSpec) {
+  std::string text(kSpec);
+  text.replace(text.find("[emulator]"), 10, "[emulator]\ndrive_scale = 1.5");
+  text.replace(text.find("[chambers.RA]"), 13, "[chambers.RA]\ndrive_form = \"log\"\ndrive_scale = 1.0");
+  const auto set = training::build_training_set(training::parse_train_spec(text, "toy.toml"), dataset());
+  const auto plain = training::build_training_set(training::parse_train_spec(kSpec, "toy.toml"), dataset());
+  for (std::size_t c = 0; c < set.model.chambers.size(); ++c) {
+    const auto& net = set.model.chambers[c];
+    const bool log = net.name == "RA";
+    EXPECT_EQ(net.log_drive, log) << net.name;
+    EXPECT_EQ(net.drive_scale, log ? 1.0 : 1.5) << net.name;
+    EXPECT_FALSE(plain.model.chambers[c].log_drive);
+    if (!log) continue;
+    const double d_max = plain.model.chambers[c].drive_scale;
+    const auto& tr = set.chambers[c];
+    const auto& pl = plain.chambers[c];
+    double hi = 0.0;
+    for (int k = 0; k < tr.steps; ++k) {
+      const double x = pl.exogenous[static_cast<std::size_t>(k) * pl.features];  // d / d_max ≤ 1
+      EXPECT_NEAR(tr.exogenous[static_cast<std::size_t>(k) * tr.features], std::log1p(x * d_max), 1e-12);
+      hi = std::max(hi, x);
+    }
+    EXPECT_NEAR(hi, 1.0, 1e-12);  // (the default scale is the training maximum)
+  }
+  std::string bad(kSpec);
+  bad.replace(bad.find("[chambers.RA]"), 13, "[chambers.RA]\ndrive_form = \"tanh\"");
+  EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
+  bad = kSpec;
+  bad.replace(bad.find("[emulator]"), 10, "[emulator]\ndrive_form = \"exp\"");
+  EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
+}

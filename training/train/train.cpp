@@ -70,6 +70,10 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.harmonics = e["harmonics"].value_or(s.harmonics);
   s.time_scale = e["time_scale"].value_or(s.time_scale);
   s.drive_scale = e["drive_scale"].value_or(s.drive_scale);
+  s.drive_form = e["drive_form"].value_or(s.drive_form);
+  if (s.drive_form != "capped" && s.drive_form != "log") {
+    throw InputError(label + ": [emulator] drive_form must be \"capped\" or \"log\" (got \"" + s.drive_form + "\")");
+  }
   s.steady_input = e["steady_input"].value_or(s.steady_input);
   s.steady_input_stretch = e["steady_input_stretch"].value_or(s.steady_input_stretch);
   if (s.steady_input_stretch != "live" && s.steady_input_stretch != "reference") {
@@ -172,6 +176,15 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
     cs.latent = (*c)["latent"].value_or(0);
     if (cs.latent < 0) throw InputError(label + ": chambers." + std::string(name.str()) + ".latent must be >= 1 (or absent)");
     if (const auto steady = (*c)["steady_input"].value<bool>()) cs.steady_input = *steady ? 1 : 0;
+    cs.drive_form = (*c)["drive_form"].value_or(std::string());
+    if (!cs.drive_form.empty() && cs.drive_form != "capped" && cs.drive_form != "log") {
+      throw InputError(label + ": chambers." + std::string(name.str()) + ".drive_form must be \"capped\" or \"log\" (got \"" +
+                       cs.drive_form + "\")");
+    }
+    cs.drive_scale = (*c)["drive_scale"].value_or(-1.0);
+    if ((*c).contains("drive_scale") && cs.drive_scale < 0) {
+      throw InputError(label + ": chambers." + std::string(name.str()) + ".drive_scale must be >= 0");
+    }
     if ((*c).contains("tension_key")) {
       throw InputError(label + ": chambers." + std::string(name.str()) +
                        ".tension_key: removed in format 2 (the crossbridge parameters, a_XB included, are exact inputs)");
@@ -364,6 +377,9 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     net.latent = it->second.latent > 0 ? it->second.latent : spec.latent;
     net.steady_input = it->second.steady_input >= 0 ? it->second.steady_input == 1 : spec.steady_input;
     net.steady_reference = net.steady_input && spec.steady_input_stretch == "reference";
+    net.log_drive = (it->second.drive_form.empty() ? spec.drive_form : it->second.drive_form) == "log";
+    // (0: the training maximum, set with the trajectories below)
+    net.drive_scale = it->second.drive_scale >= 0 ? it->second.drive_scale : spec.drive_scale;
     net.harmonics = spec.harmonics;
     net.time_scale = spec.time_scale;
     m.chambers.push_back(net);
@@ -502,7 +518,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
       }
     }
     net.permissivity_scale = scale > 0 ? scale : 1.0;
-    net.drive_scale = spec.drive_scale > 0 ? spec.drive_scale : (d_max > 0 ? d_max : 1.0);
+    if (!(net.drive_scale > 0)) net.drive_scale = d_max > 0 ? d_max : 1.0;
     tr.exogenous.resize(n * steps * tr.features);
     tr.target.resize(n * steps);
     std::vector<double> u(net.input_size());
@@ -547,7 +563,7 @@ void start_from_weights(TrainingSet& set, const std::string& path) {
   for (auto& net : set.model.chambers) {
     const surrogate::ChamberNet& other = from.chamber(net.name);
     if (other.input_size() != net.input_size() || other.latent != net.latent || other.drive_scale != net.drive_scale ||
-        other.steady_input != net.steady_input || other.steady_reference != net.steady_reference || other.layers.empty()) {
+        other.log_drive != net.log_drive || other.steady_input != net.steady_input || other.steady_reference != net.steady_reference || other.layers.empty()) {
       throw InputError("[training] initial_weights = " + path + ": chamber " + net.name +
                        " has other inputs, latent size or drive scale than this spec and dataset, or no weights");
     }

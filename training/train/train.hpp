@@ -31,6 +31,8 @@ struct ChamberTrainSpec {
   std::string segments_key;
   int latent = 0;  ///< latent states of this chamber ([chambers.X] latent); 0 = TrainSpec::latent
   int steady_input = -1;  ///< [chambers.X] steady_input (1/0); −1 = TrainSpec::steady_input
+  std::string drive_form;     ///< [chambers.X] drive_form; "" = TrainSpec::drive_form
+  double drive_scale = -1.0;  ///< [chambers.X] drive_scale; < 0 = TrainSpec::drive_scale
 };
 
 struct TrainSpec {
@@ -53,6 +55,9 @@ struct TrainSpec {
   /// stretch or at λ = 1 (ChamberNet::steady_reference).
   std::string steady_input_stretch = "live";
   double drive_scale = 0.0;
+  /// [emulator] drive_form = "capped" (default: min(d/d_s, 1.5)) or "log" (log(1 + d/d_s);
+  /// ChamberNet::log_drive).
+  std::string drive_form = "capped";
   std::map<std::string, ChamberTrainSpec> chambers;  ///< LV RV LA RA
   unsigned long long seed = 1;
   int warmup_beats = 1;
