@@ -15,7 +15,7 @@
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
 // STATUS: the format-2 model (learned RU permissivity, exact crossbridges, fitted with the biomarker
 // term, then the two-layer closed-loop fit) meets the live-0D limits and every limit on the second,
-// third and fourth held-out sets; on the first it misses ESV_LV at one point (2.05 %; docs/emulators.md §7), so
+// third, fourth and fifth held-out sets; on the first it misses ESV_LV at one point (2.075 %; docs/emulators.md §7), so
 // that test fails today, hence the label `slow`.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
