@@ -80,7 +80,10 @@ report::ReportPage build_report(const RunOutput& run, const BeatRunResult& r, co
                                                         format_number(p.cvode_atol) + ")"
                                                   : " (dt " + format_number(p.dt) + " s)")},
       {"valve law", p.valve_law},
-      {"beats", std::to_string(r.beats) + (r.converged ? " (limit cycle reached)" : " (NOT converged)")},
+      {"beats", std::to_string(r.beats) + (r.converged ? " (limit cycle reached)" : " (NOT converged)") +
+                     (r.extrapolations > 0 ? ", " + std::to_string(r.extrapolations) + " jump(s) to the extrapolated limit cycle" +
+                                                (r.undone_extrapolations > 0 ? " (" + std::to_string(r.undone_extrapolations) + " undone)" : "")
+                                          : "")},
       {"cycle change, last beat", format_number(r.cycle_changes.back()) + " in " + r.cycle_change_state + " (tolerance " +
                                       format_number(p.cycle_tolerance) + ")"},
       {"blood volume", format_number(r.initial_volume) + " mL, drift " +
@@ -211,6 +214,8 @@ RunOutput run_circulation(const RawCase& raw, const ParameterValues& values, Pro
   out.biomarkers = hemodynamic_biomarkers(r.last_beat);
   out.solver_statistics = {{"beats", static_cast<double>(r.beats)},
                            {"converged", r.converged ? 1.0 : 0.0},
+                           {"extrapolations", static_cast<double>(r.extrapolations)},
+                           {"undone_extrapolations", static_cast<double>(r.undone_extrapolations)},
                            {"cycle_change", r.cycle_changes.back()},
                            {"steps", static_cast<double>(r.steps)},
                            {"rhs_evaluations", static_cast<double>(r.rhs_evaluations)},

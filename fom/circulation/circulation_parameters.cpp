@@ -91,6 +91,10 @@ void bind_circulation_parameters(ParameterBinder& b, const NetworkDescription& n
          real(c + "cycle_tolerance", 1e-4, "1",
               "limit-cycle test: max relative change of the state between consecutive beat starts")
              .positive().below(1.0));
+  b.bind(p.cycle_extrapolation,
+         flag(c + "cycle_extrapolation", false,
+              "jump to the extrapolated limit cycle once the beat starts converge along one slow mode (Aitken; "
+              "the limit-cycle test is unchanged; docs/models/lumped_heart.md; emulator queries do it by default)"));
   b.bind(p.cvode_rtol, real(c + "cvode.rtol", 1e-8, "1", "CVODE relative tolerance").positive().below(1.0));
   b.bind(p.cvode_atol, real(c + "cvode.atol", 1e-8, "state units", "CVODE absolute tolerance").positive());
   b.bind(p.cvode_max_step, real(c + "cvode.max_step", 2e-3, "s", "CVODE largest step (0 = no limit)")
@@ -175,6 +179,7 @@ IntegrationSettings integration_settings(const CirculationParameters& p) {
   s.max_beats = p.max_beats;
   s.min_beats = p.min_beats;
   s.cycle_tolerance = p.cycle_tolerance;
+  s.extrapolate_limit_cycle = p.cycle_extrapolation;
   s.cvode.relative_tolerance = p.cvode_rtol;
   s.cvode.absolute_tolerance = p.cvode_atol;
   s.cvode.max_step = p.cvode_max_step;

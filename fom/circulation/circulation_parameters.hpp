@@ -29,6 +29,7 @@ struct CirculationParameters {
   int max_beats = 0;
   int min_beats = 0;
   double cycle_tolerance = 0.0;
+  bool cycle_extrapolation = false;
   double cvode_rtol = 0.0;
   double cvode_atol = 0.0;
   double cvode_max_step = 0.0;

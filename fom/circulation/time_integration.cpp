@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "core/small_lu.hpp"
 #include "core/text_format.hpp"
+#include "fom/circulation/limit_cycle_extrapolation.hpp"
 
 namespace heartemu::circulation {
 
@@ -206,23 +207,28 @@ void check_finite(const Network& network, const std::vector<double>& y, double t
 
 namespace {
 BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& y0,
-                             const IntegrationSettings& s, const StepFunction* custom,
+                             const IntegrationSettings& s, const StepFunction* custom, const HistoryShift* shift,
                              const BeatProgress& progress);
 }  // namespace
 
 BeatRunResult run_beats(const Network& network, const std::vector<double>& y0,
                         const IntegrationSettings& s, const BeatProgress& progress) {
-  return run_beats_impl(network, y0, s, nullptr, progress);
+  return run_beats_impl(network, y0, s, nullptr, nullptr, progress);
 }
 
 BeatRunResult run_beats(const Network& network, const std::vector<double>& y0,
                         const IntegrationSettings& s, const StepFunction& step, const BeatProgress& progress) {
-  return run_beats_impl(network, y0, s, &step, progress);
+  return run_beats_impl(network, y0, s, &step, nullptr, progress);
+}
+
+BeatRunResult run_beats(const Network& network, const std::vector<double>& y0, const IntegrationSettings& s,
+                        const StepFunction& step, const HistoryShift& shift, const BeatProgress& progress) {
+  return run_beats_impl(network, y0, s, &step, &shift, progress);
 }
 
 namespace {
 BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& y0,
-                             const IntegrationSettings& s, const StepFunction* custom,
+                             const IntegrationSettings& s, const StepFunction* custom, const HistoryShift* shift,
                              const BeatProgress& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double T = network.heart_period();
@@ -253,6 +259,23 @@ BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& 
 
   std::vector<double> y = y0;
   std::vector<double> previous_start = y0;
+  struct {
+    bool allowed = false, off = false, checking = false;
+    int beats_since = 0;
+    double change_before = 0.0;
+    LimitCycleExtrapolation extrapolation;
+    std::vector<double> target, before;
+  } jump;
+  jump.allowed = s.extrapolate_limit_cycle && (!custom || (shift && *shift));
+  auto restart_scheme = [&](const std::vector<double>& state, double t) {
+    if (custom) {
+      (*shift)({});
+    } else if (stepper) {
+      stepper->reset();
+    } else {
+      cvode->reset(t, state);
+    }
+  };
   std::vector<double> times(n_out + 1);
   for (int k = 0; k <= n_out; ++k) times[k] = k * dt_out;
   std::vector<std::vector<double>> samples(n_out + 1);
@@ -297,9 +320,44 @@ BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& 
     result.last_beat_start = t0;
     previous_start = y;
     if (progress) progress(beat, change);
-    if (beat >= s.min_beats && change < s.cycle_tolerance) {
+    bool undone = false;
+    // As the emulator's queries (surrogate/query_lane.cpp, docs/emulators.md §3): the first beat
+    // after a jump relaxes the fast modes it excites, the second must change less than r² × the
+    // change before it (what two more plain beats would have left), else back to the beat start it
+    // left, the scheme restarted there, and no more jumps.
+    if (jump.checking && ++jump.beats_since == 2) {
+      jump.checking = false;
+      const double r = jump.extrapolation.last_ratio();
+      if (!(change < r * r * jump.change_before) && !(change < s.cycle_tolerance)) {
+        y = jump.before;
+        restart_scheme(y, beat * T);
+        previous_start = y;
+        jump.off = undone = true;
+        ++result.undone_extrapolations;
+      }
+    }
+    if (!undone && beat >= s.min_beats && change < s.cycle_tolerance) {
       result.converged = true;
       break;
+    }
+    if (!undone && jump.allowed && !jump.off && beat < s.max_beats &&
+        jump.extrapolation.observe(y, amplitude, jump.target)) {
+      jump.before = y;
+      jump.change_before = change;
+      jump.checking = true;
+      jump.beats_since = 0;
+      std::vector<double> delta(y.size());
+      for (std::size_t i = 0; i < y.size(); ++i) delta[i] = jump.target[i] - y[i];
+      y = jump.target;
+      previous_start = y;
+      if (custom) {
+        (*shift)(delta);
+      } else if (stepper) {
+        stepper->translate_history(delta);
+      } else {
+        cvode->reset(beat * T, y);
+      }
+      ++result.extrapolations;
     }
   }
   result.final_state = y;

@@ -36,6 +36,10 @@ struct IntegrationSettings {
   int max_beats = 100;
   int min_beats = 2;
   double cycle_tolerance = 1e-4;
+  /// Jump to the extrapolated limit cycle once the beat starts converge along one slow mode
+  /// (LimitCycleExtrapolation; the convergence test is unchanged). With a caller's StepFunction only
+  /// when it also gives the HistoryShift that moves its step history with the state.
+  bool extrapolate_limit_cycle = false;
 };
 
 /// One step of a fixed-step scheme. bdf2: y+ − (4/3) y + (1/3) y− = (2/3) dt f(t + dt, y+), solved as
@@ -111,6 +115,8 @@ struct BeatRunResult {
   long steps = 0;
   long rhs_evaluations = 0;
   double wall_seconds = 0.0;
+  int extrapolations = 0;          ///< jumps to the extrapolated limit cycle (extrapolate_limit_cycle)
+  int undone_extrapolations = 0;   ///< of which undone (the second beat after it did not shrink enough)
 };
 
 using BeatProgress = std::function<void(int beat, double cycle_change)>;
@@ -128,6 +134,13 @@ using StepFunction = std::function<void(double t, double dt, std::vector<double>
 /// the result's rhs_evaluations is 0: the scheme keeps its own statistics).
 BeatRunResult run_beats(const Network& network, const std::vector<double>& y0,
                         const IntegrationSettings& settings, const StepFunction& step,
+                        const BeatProgress& progress = {});
+/// The caller's scheme moved with the state: adds delta to its step history (a jump to the
+/// extrapolated limit cycle), or, with an empty delta, forgets its history (the jump was undone).
+using HistoryShift = std::function<void(const std::vector<double>& delta)>;
+/// run_beats with `step`, and `shift` so that settings.extrapolate_limit_cycle can jump.
+BeatRunResult run_beats(const Network& network, const std::vector<double>& y0,
+                        const IntegrationSettings& settings, const StepFunction& step, const HistoryShift& shift,
                         const BeatProgress& progress = {});
 
 }  // namespace heartemu::circulation

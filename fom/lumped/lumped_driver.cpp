@@ -98,7 +98,10 @@ report::ReportPage build_report(const RunOutput& run, const LumpedRun& r, const 
                                 (L.order == 2 ? "BDF2" : "implicit Euler") + " crossbridges + circulation)"},
        {"states", std::to_string(heart.network->n_states())},
        {"valve law", p.valve_law},
-       {"beats", std::to_string(b.beats) + (b.converged ? " (limit cycle reached)" : " (NOT converged)")},
+       {"beats", std::to_string(b.beats) + (b.converged ? " (limit cycle reached)" : " (NOT converged)") +
+                     (b.extrapolations > 0 ? ", " + std::to_string(b.extrapolations) + " jump(s) to the extrapolated limit cycle" +
+                                                (b.undone_extrapolations > 0 ? " (" + std::to_string(b.undone_extrapolations) + " undone)" : "")
+                                          : "")},
        {"cycle change, last beat", format_number(b.cycle_changes.back()) + " in " + b.cycle_change_state +
                                        " (tolerance " + format_number(p.cycle_tolerance) + ")"},
        {"blood volume", format_number(b.initial_volume) + " mL, drift " +
@@ -223,6 +226,8 @@ RunOutput run_lumped_case(const RawCase& raw, const ParameterValues& values, Pro
   out.biomarkers = r.biomarkers;
   out.solver_statistics = {{"beats", static_cast<double>(b.beats)},
                            {"converged", b.converged ? 1.0 : 0.0},
+                           {"extrapolations", static_cast<double>(b.extrapolations)},
+                           {"undone_extrapolations", static_cast<double>(b.undone_extrapolations)},
                            {"cycle_change", b.cycle_changes.back()},
                            {"steps", static_cast<double>(b.steps)},
                            {"rhs_evaluations", static_cast<double>(b.rhs_evaluations)},
@@ -366,7 +371,14 @@ LumpedRun run_lumped(const LumpedHeart& heart, const std::vector<double>& y0,
       scheme->step(t, dt, y);
     };
     const PartitionedScheme::Statistics before = scheme->statistics();
-    r.beats = circulation::run_beats(*heart.network, y0, settings, step, progress);
+    const circulation::HistoryShift shift = [scheme](const std::vector<double>& delta) {
+      if (delta.empty()) {
+        scheme->reset_history();
+      } else {
+        scheme->translate_history(delta);
+      }
+    };
+    r.beats = circulation::run_beats(*heart.network, y0, settings, step, shift, progress);
     const PartitionedScheme::Statistics after = scheme->statistics();
     r.beats.rhs_evaluations = after.newton_iterations - before.newton_iterations;
   } else {

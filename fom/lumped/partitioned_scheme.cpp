@@ -367,6 +367,11 @@ void PartitionedScheme::step_recursive(double t, double h, std::vector<double>& 
   step_recursive(t + 0.5 * h, 0.5 * h, y, depth + 1);
 }
 
+void PartitionedScheme::translate_history(const std::vector<double>& delta) {
+  if (!has_history_) return;
+  for (std::size_t i = 0; i < delta.size(); ++i) y_prev_[i] += delta[i], y_last_[i] += delta[i];
+}
+
 void PartitionedScheme::step(double t, double h, std::vector<double>& y) {
   if (y.size() != full_.n_states()) throw std::invalid_argument("PartitionedScheme::step: wrong state size");
   const long substeps_before = stats_.substeps;

@@ -55,6 +55,11 @@ class PartitionedScheme {
   /// Advances the full state y from t to t + h in place. SolverError when even the smallest
   /// substep does not converge. Consecutive calls (t = previous t + h, same h, y as left) use BDF2.
   void step(double t, double h, std::vector<double>& y);
+  /// The caller moved y by delta and the trajectory with it (a jump to the extrapolated limit
+  /// cycle): the BDF2 history moves too, so the next step stays BDF2.
+  void translate_history(const std::vector<double>& delta);
+  /// Forget the history: the next step is implicit Euler.
+  void reset_history() { has_history_ = false; }
 
   struct Statistics {
     long steps = 0, newton_iterations = 0, jacobians = 0, substeps = 0, ru_rhs_evaluations = 0, ru_jacobians = 0;

@@ -25,3 +25,7 @@ heartemu_add_gtest(lumped_verify_design_corners SOURCES verify_design_corners.cp
 # synchronous consistency with shared stretches, and LBBB lowering EF_LV.
 heartemu_add_gtest(lumped_verify_series_segments SOURCES verify_series_segments.cpp LINKS heartemu_lumped
   LABELS verification)
+# lumped_verify_cycle_extrapolation: circulation.cycle_extrapolation at column E (fewer beats, closer
+# to the converged limit cycle).
+heartemu_add_gtest(lumped_verify_cycle_extrapolation SOURCES verify_cycle_extrapolation.cpp LINKS heartemu_lumped
+  LABELS verification)
