@@ -325,10 +325,11 @@ BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& 
     // after a jump relaxes the fast modes it excites, the second must change less than r² × the
     // change before it (what two more plain beats would have left), else back to the beat start it
     // left, the scheme restarted there, and no more jumps.
+    // (Not at the last beat: the recorded beat is the one just run, and it must end in final_state.)
     if (jump.checking && ++jump.beats_since == 2) {
       jump.checking = false;
       const double r = jump.extrapolation.last_ratio();
-      if (!(change < r * r * jump.change_before) && !(change < s.cycle_tolerance)) {
+      if (!(change < r * r * jump.change_before) && !(change < s.cycle_tolerance) && beat < s.max_beats) {
         y = jump.before;
         restart_scheme(y, beat * T);
         previous_start = y;
