@@ -22,27 +22,17 @@ RawCase with_overrides(const EmulatorModel& model, RawCase raw, const std::vecto
   }
   return raw;
 }
-
-RawCase raw_case(const EmulatorModel& model, const std::vector<std::string>& overrides) {
-  return with_overrides(model, base_case(model), overrides);
-}
-
-EmulatedCase emulated_case_from(const EmulatorModel& model, const RawCase& raw, const ParameterRegistry& registry,
-                                bool case_text);
 }  // namespace
 
 ParameterRegistry emulated_registry(const EmulatorModel& model) {
-  const RawCase raw = raw_case(model, {});
+  const RawCase raw = with_overrides(model, base_case(model), {});
   ParameterRegistry registry;
   lumped::declare_lumped_parameters(raw, registry);
   return registry;
 }
 
 EmulatedCase emulated_case(const EmulatorModel& model, const std::vector<std::string>& overrides) {
-  const RawCase raw = raw_case(model, overrides);
-  ParameterRegistry registry;
-  lumped::declare_lumped_parameters(raw, registry);
-  return emulated_case_from(model, raw, registry, true);
+  return EmulatedCaseBuilder(model).build(model, overrides);
 }
 
 EmulatedCaseBuilder::EmulatedCaseBuilder(const EmulatorModel& model) : base_(base_case(model)) {}
@@ -57,12 +47,7 @@ EmulatedCase EmulatedCaseBuilder::build(const EmulatorModel& model, const std::v
     lumped::declare_lumped_parameters(raw, registry);
     it = registries_.emplace(layout, std::move(registry)).first;
   }
-  return emulated_case_from(model, raw, it->second, case_text);
-}
-
-namespace {
-EmulatedCase emulated_case_from(const EmulatorModel& model, const RawCase& raw, const ParameterRegistry& registry,
-                                bool case_text) {
+  const ParameterRegistry& registry = it->second;
   const ParameterValues values = resolve_case(raw, registry);
   EmulatedCase ec;
   ec.setup = lumped::read_lumped_setup(raw, values);
@@ -119,6 +104,5 @@ EmulatedCase emulated_case_from(const EmulatorModel& model, const RawCase& raw, 
   }
   return ec;
 }
-}  // namespace
 
 }  // namespace heartemu::surrogate

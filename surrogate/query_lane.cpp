@@ -256,35 +256,20 @@ void QueryLane::end_of_beat() {
   r_.cycle_changes.push_back(change);
   start_ = now;
   const auto& p = ec_.setup.circulation;
-  bool undone = false;
-  // The first beat after a jump relaxes the fast modes the jump excites (its change is about the
-  // change before the jump, e.g. 2.8e-3 after 2.5e-3 at column E, then 5.1e-4, 1.1e-4): the second
-  // tells whether the jump helped, i.e. changed less than the r² × the change before it that two
-  // more beats without the jump would have left.
-  if (checking_jump_ && ++beats_since_jump_ == 2) {
-    checking_jump_ = false;
-    const double r = extrapolation_.last_ratio();
-    if (!(change < r * r * change_before_jump_) && !(change < p.cycle_tolerance)) {
-      // It did not (the beat map is not linear that far out, e.g. next to the alternans): back to
-      // the beat start it left, steppers restarted there, and no more jumps in this query.
-      set_full_state(before_jump_);
-      stepper_->reset();
-      if (loop_) loop_->reset();
-      start_ = before_jump_;
-      extrapolation_off_ = undone = true;
-      ++r_.undone_extrapolations;
-    }
+  // A jump whose second beat did not shrink enough (e.g. next to the alternans, where the beat map
+  // is not linear that far out; circulation::LimitCycleJumps): back to the beat start it left.
+  const bool undone = jumps_.undo(change, p.cycle_tolerance);
+  if (undone) {
+    set_full_state(jumps_.before());
+    stepper_->reset();
+    if (loop_) loop_->reset();
+    start_ = jumps_.before();
   }
   if (!undone && beat_ >= p.min_beats && change < p.cycle_tolerance) r_.converged = true;
-  if (!undone && !r_.converged && beat_ < max_beats_ && options_.extrapolate_limit_cycle && !extrapolation_off_ &&
-      !options_.prescribed_permissivity && extrapolation_.observe(now, magnitude_, jump_)) {
-    before_jump_ = now;
-    change_before_jump_ = change;
-    checking_jump_ = true;
-    beats_since_jump_ = 0;
+  if (!undone && !r_.converged && beat_ < max_beats_ && options_.extrapolate_limit_cycle &&
+      !options_.prescribed_permissivity && jumps_.jump(now, magnitude_, change, jump_)) {
     jump_to(jump_);
     start_ = jump_;
-    ++r_.extrapolations;
   }
   for (std::size_t i = 0; i < start_.size(); ++i) magnitude_[i] = std::abs(start_[i]);
   if (r_.converged || beat_ >= max_beats_) {
@@ -316,6 +301,8 @@ QueryResult QueryLane::result() {
     r_.biomarkers = hemodynamic_biomarkers(r_.last_beat);
   }
   r_.beats = beat_;
+  r_.extrapolations = jumps_.jumps();
+  r_.undone_extrapolations = jumps_.undone();
   r_.final_state = full_state();
   r_.steps = static_cast<long>(beat_) * steps_;
   r_.rhs_evaluations = stepper_->rhs_evaluations();

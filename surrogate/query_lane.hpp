@@ -94,12 +94,7 @@ class QueryLane {
   std::vector<char> prescribed_;
   std::vector<double> permissivity_, lambda_;
   std::vector<double> y_, y_before_, start_, magnitude_, jump_;
-  circulation::LimitCycleExtrapolation extrapolation_;
-  /// The last jump: the beat start it left and the change before it, checked at the next beat end.
-  std::vector<double> before_jump_;
-  double change_before_jump_ = 0.0;
-  bool checking_jump_ = false, extrapolation_off_ = false;
-  int beats_since_jump_ = 0;
+  circulation::LimitCycleJumps jumps_;
   std::unique_ptr<circulation::FixedStepper> stepper_;
   std::unique_ptr<EmulatorLoopStepper> loop_;
   bool loop_stretch_ = false;  ///< lambda_ holds the stretches of y (the last step was the loop's)

@@ -80,10 +80,7 @@ report::ReportPage build_report(const RunOutput& run, const BeatRunResult& r, co
                                                         format_number(p.cvode_atol) + ")"
                                                   : " (dt " + format_number(p.dt) + " s)")},
       {"valve law", p.valve_law},
-      {"beats", std::to_string(r.beats) + (r.converged ? " (limit cycle reached)" : " (NOT converged)") +
-                     (r.extrapolations > 0 ? ", " + std::to_string(r.extrapolations) + " jump(s) to the extrapolated limit cycle" +
-                                                (r.undone_extrapolations > 0 ? " (" + std::to_string(r.undone_extrapolations) + " undone)" : "")
-                                          : "")},
+      {"beats", circulation::beats_summary(r)},
       {"cycle change, last beat", format_number(r.cycle_changes.back()) + " in " + r.cycle_change_state + " (tolerance " +
                                       format_number(p.cycle_tolerance) + ")"},
       {"blood volume", format_number(r.initial_volume) + " mL, drift " +

@@ -42,4 +42,25 @@ bool LimitCycleExtrapolation::observe(const std::vector<double>& s, const std::v
   return true;
 }
 
+bool LimitCycleJumps::undo(double change, double tolerance) {
+  if (!checking_ || ++beats_since_ < 2) return false;
+  checking_ = false;
+  const double r = extrapolation_.last_ratio();
+  if (change < r * r * change_before_ || change < tolerance) return false;
+  off_ = true;
+  ++undone_;
+  return true;
+}
+
+bool LimitCycleJumps::jump(const std::vector<double>& s, const std::vector<double>& scale, double change,
+                           std::vector<double>& target) {
+  if (off_ || !extrapolation_.observe(s, scale, target)) return false;
+  before_ = s;
+  change_before_ = change;
+  checking_ = true;
+  beats_since_ = 0;
+  ++jumps_;
+  return true;
+}
+
 }  // namespace heartemu::circulation

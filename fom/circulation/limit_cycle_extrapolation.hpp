@@ -46,4 +46,29 @@ class LimitCycleExtrapolation {
   double last_ratio_ = 0.0;
 };
 
+/// The jumps of one run, around a LimitCycleExtrapolation (shared by the FOM's run_beats and the
+/// emulator's queries). At every beat end the caller asks undo() first, then, unless undone or
+/// converged, jump(). The first beat after a jump relaxes the fast modes it excites; the second
+/// must change the state less than r² × the change before the jump (what two more plain beats would
+/// have left) or less than the tolerance, else undo() says to go back to before() (the beat start
+/// the jump left) with the scheme restarted there, and no jump follows in this run.
+class LimitCycleJumps {
+ public:
+  explicit LimitCycleJumps(LimitCycleExtrapolationSettings settings = {}) : extrapolation_(settings) {}
+  /// `change`: the beat's change of the state (the convergence test's measure).
+  bool undo(double change, double tolerance);
+  /// true: move the state to `target` (and the scheme's history with it).
+  bool jump(const std::vector<double>& s, const std::vector<double>& scale, double change, std::vector<double>& target);
+  const std::vector<double>& before() const { return before_; }
+  int jumps() const { return jumps_; }
+  int undone() const { return undone_; }
+
+ private:
+  LimitCycleExtrapolation extrapolation_;
+  std::vector<double> before_;
+  double change_before_ = 0.0;
+  bool checking_ = false, off_ = false;
+  int beats_since_ = 0, jumps_ = 0, undone_ = 0;
+};
+
 }  // namespace heartemu::circulation

@@ -205,6 +205,15 @@ void check_finite(const Network& network, const std::vector<double>& y, double t
 
 }  // namespace
 
+std::string beats_summary(const BeatRunResult& r) {
+  std::string s = std::to_string(r.beats) + (r.converged ? " (limit cycle reached)" : " (NOT converged)");
+  if (r.extrapolations > 0) {
+    s += ", " + std::to_string(r.extrapolations) + " jump(s) to the extrapolated limit cycle";
+    if (r.undone_extrapolations > 0) s += " (" + std::to_string(r.undone_extrapolations) + " undone)";
+  }
+  return s;
+}
+
 namespace {
 BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& y0,
                              const IntegrationSettings& s, const StepFunction* custom, const HistoryShift* shift,
@@ -259,23 +268,9 @@ BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& 
 
   std::vector<double> y = y0;
   std::vector<double> previous_start = y0;
-  struct {
-    bool allowed = false, off = false, checking = false;
-    int beats_since = 0;
-    double change_before = 0.0;
-    LimitCycleExtrapolation extrapolation;
-    std::vector<double> target, before;
-  } jump;
-  jump.allowed = s.extrapolate_limit_cycle && (!custom || (shift && *shift));
-  auto restart_scheme = [&](const std::vector<double>& state, double t) {
-    if (custom) {
-      (*shift)({});
-    } else if (stepper) {
-      stepper->reset();
-    } else {
-      cvode->reset(t, state);
-    }
-  };
+  LimitCycleJumps jumps;
+  std::vector<double> jump_target;
+  const bool may_jump = s.extrapolate_limit_cycle && (!custom || (shift && *shift));
   std::vector<double> times(n_out + 1);
   for (int k = 0; k <= n_out; ++k) times[k] = k * dt_out;
   std::vector<std::vector<double>> samples(n_out + 1);
@@ -320,36 +315,28 @@ BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& 
     result.last_beat_start = t0;
     previous_start = y;
     if (progress) progress(beat, change);
-    bool undone = false;
-    // As the emulator's queries (surrogate/query_lane.cpp, docs/emulators.md §3): the first beat
-    // after a jump relaxes the fast modes it excites, the second must change less than r² × the
-    // change before it (what two more plain beats would have left), else back to the beat start it
-    // left, the scheme restarted there, and no more jumps.
-    // (Not at the last beat: the recorded beat is the one just run, and it must end in final_state.)
-    if (jump.checking && ++jump.beats_since == 2) {
-      jump.checking = false;
-      const double r = jump.extrapolation.last_ratio();
-      if (!(change < r * r * jump.change_before) && !(change < s.cycle_tolerance) && beat < s.max_beats) {
-        y = jump.before;
-        restart_scheme(y, beat * T);
-        previous_start = y;
-        jump.off = undone = true;
-        ++result.undone_extrapolations;
+    // The jumps as in the emulator's queries (LimitCycleJumps); none undone at the last beat (the
+    // recorded beat is the one just run, and it must end in final_state).
+    const bool undone = may_jump && beat < s.max_beats && jumps.undo(change, s.cycle_tolerance);
+    if (undone) {  // back to the beat start the jump left, the scheme restarted there
+      y = jumps.before();
+      previous_start = y;
+      if (custom) {
+        (*shift)({});
+      } else if (stepper) {
+        stepper->reset();
+      } else {
+        cvode->reset(beat * T, y);
       }
     }
     if (!undone && beat >= s.min_beats && change < s.cycle_tolerance) {
       result.converged = true;
       break;
     }
-    if (!undone && jump.allowed && !jump.off && beat < s.max_beats &&
-        jump.extrapolation.observe(y, amplitude, jump.target)) {
-      jump.before = y;
-      jump.change_before = change;
-      jump.checking = true;
-      jump.beats_since = 0;
+    if (!undone && may_jump && beat < s.max_beats && jumps.jump(y, amplitude, change, jump_target)) {
       std::vector<double> delta(y.size());
-      for (std::size_t i = 0; i < y.size(); ++i) delta[i] = jump.target[i] - y[i];
-      y = jump.target;
+      for (std::size_t i = 0; i < y.size(); ++i) delta[i] = jump_target[i] - y[i];
+      y = jump_target;
       previous_start = y;
       if (custom) {
         (*shift)(delta);
@@ -358,9 +345,10 @@ BeatRunResult run_beats_impl(const Network& network, const std::vector<double>& 
       } else {
         cvode->reset(beat * T, y);
       }
-      ++result.extrapolations;
     }
   }
+  result.extrapolations = jumps.jumps();
+  result.undone_extrapolations = jumps.undone();
   result.final_state = y;
   result.final_volume = network.total_volume(y.data());
   result.last_beat = record_columns(network, times, result.last_beat_start, samples);

@@ -121,6 +121,10 @@ struct BeatRunResult {
 
 using BeatProgress = std::function<void(int beat, double cycle_change)>;
 
+/// "59 (limit cycle reached)", with the jumps to the extrapolated limit cycle when there were any
+/// (the drivers' report line).
+std::string beats_summary(const BeatRunResult& r);
+
 /// Runs beats from (t = 0, y0) until the limit cycle (or max_beats). Throws SolverError when the
 /// integration fails or the state stops being finite, naming the time and the beat.
 BeatRunResult run_beats(const Network& network, const std::vector<double>& y0,

@@ -98,10 +98,7 @@ report::ReportPage build_report(const RunOutput& run, const LumpedRun& r, const 
                                 (L.order == 2 ? "BDF2" : "implicit Euler") + " crossbridges + circulation)"},
        {"states", std::to_string(heart.network->n_states())},
        {"valve law", p.valve_law},
-       {"beats", std::to_string(b.beats) + (b.converged ? " (limit cycle reached)" : " (NOT converged)") +
-                     (b.extrapolations > 0 ? ", " + std::to_string(b.extrapolations) + " jump(s) to the extrapolated limit cycle" +
-                                                (b.undone_extrapolations > 0 ? " (" + std::to_string(b.undone_extrapolations) + " undone)" : "")
-                                          : "")},
+       {"beats", circulation::beats_summary(b)},
        {"cycle change, last beat", format_number(b.cycle_changes.back()) + " in " + b.cycle_change_state +
                                        " (tolerance " + format_number(p.cycle_tolerance) + ")"},
        {"blood volume", format_number(b.initial_volume) + " mL, drift " +

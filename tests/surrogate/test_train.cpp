@@ -52,6 +52,15 @@ validation_fraction = 0.25
 checkpoint_every = 0
 )";
 std::string dataset() { return std::string(HEARTEMU_SOURCE_DIR) + "/tests/surrogate/data/lumped_emulator_live0d"; }
+/// kSpec with `line` added after the header `table` (e.g. "[emulator]").
+std::string spec_with(const std::string& table, const std::string& line) {
+  std::string text(kSpec);
+  text.replace(text.find(table), table.size(), table + "\n" + line);
+  return text;
+}
+training::TrainingSet training_set(const std::string& spec_text) {
+  return training::build_training_set(training::parse_train_spec(spec_text, "toy.toml"), dataset());
+}
 }  // namespace
 
 TEST(Train, BuildsNormalizedTrajectories) {
@@ -397,11 +406,10 @@ TEST(Train, ClosedLoopEarlyStoppingNeedsValidationOutOfTheFit) {
 // steady_input_stretch: the networks get one more exogenous input, the quasi-steady RU permissivity
 // (surrogate/steady_permissivity.hpp), between the drive and the known inputs; it is in (0, 1).
 TEST(Train, SteadyInputFromTheSpec) {
-  std::string text(kSpec);
-  text.replace(text.find("[emulator]"), 10, "[emulator]\nsteady_input = true\nsteady_input_stretch = \"reference\"");
+  std::string text = spec_with("[emulator]", "steady_input = true\nsteady_input_stretch = \"reference\"");
   text.replace(text.find("[chambers.RA]"), 13, "[chambers.RA]\nsteady_input = false");
-  const auto set = training::build_training_set(training::parse_train_spec(text, "toy.toml"), dataset());
-  const auto plain = training::build_training_set(training::parse_train_spec(kSpec, "toy.toml"), dataset());
+  const auto set = training_set(text);
+  const auto plain = training_set(kSpec);
   for (std::size_t c = 0; c < set.model.chambers.size(); ++c) {
     const auto& net = set.model.chambers[c];
     const bool on = net.name != "RA";
@@ -421,20 +429,18 @@ TEST(Train, SteadyInputFromTheSpec) {
     EXPECT_LT(hi, 1.0) << net.name;
     EXPECT_GT(hi - lo, 0.3) << net.name;  // it follows the beat
   }
-  std::string bad(kSpec);
-  bad.replace(bad.find("[emulator]"), 10, "[emulator]\nsteady_input_stretch = \"instant\"");
-  EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(spec_with("[emulator]", "steady_input_stretch = \"instant\""), "toy.toml"),
+               heartemu::InputError);
 }
 
 // The drive's form and scale from the spec, per chamber ([chambers.X] drive_form, drive_scale over
 // [emulator]): the log form's input is exactly log(1 + d/d_s) of the same drive d that the capped
 // form at the training maximum (the default, d_s = max d, so no cap) gives as d/d_s.
 TEST(Train, DriveFormFromTheSpec) {
-  std::string text(kSpec);
-  text.replace(text.find("[emulator]"), 10, "[emulator]\ndrive_scale = 1.5");
+  std::string text = spec_with("[emulator]", "drive_scale = 1.5");
   text.replace(text.find("[chambers.RA]"), 13, "[chambers.RA]\ndrive_form = \"log\"\ndrive_scale = 1.0");
-  const auto set = training::build_training_set(training::parse_train_spec(text, "toy.toml"), dataset());
-  const auto plain = training::build_training_set(training::parse_train_spec(kSpec, "toy.toml"), dataset());
+  const auto set = training_set(text);
+  const auto plain = training_set(kSpec);
   for (std::size_t c = 0; c < set.model.chambers.size(); ++c) {
     const auto& net = set.model.chambers[c];
     const bool log = net.name == "RA";
@@ -453,10 +459,6 @@ TEST(Train, DriveFormFromTheSpec) {
     }
     EXPECT_NEAR(hi, 1.0, 1e-12);  // (the default scale is the training maximum)
   }
-  std::string bad(kSpec);
-  bad.replace(bad.find("[chambers.RA]"), 13, "[chambers.RA]\ndrive_form = \"tanh\"");
-  EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
-  bad = kSpec;
-  bad.replace(bad.find("[emulator]"), 10, "[emulator]\ndrive_form = \"exp\"");
-  EXPECT_THROW(training::parse_train_spec(bad, "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(spec_with("[chambers.RA]", "drive_form = \"tanh\""), "toy.toml"), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(spec_with("[emulator]", "drive_form = \"exp\""), "toy.toml"), heartemu::InputError);
 }
