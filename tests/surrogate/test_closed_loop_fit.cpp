@@ -184,3 +184,46 @@ TEST(ClosedLoopFit, EarlyStoppingKeepsTheBestValidationIteration) {
   ASSERT_EQ(again.validation_objectives.size(), 1u);
   EXPECT_NEAR(again.validation_objectives[0], *best, 1e-4 * *best) << log.str();
 }
+
+// The volume-trace rows (ClosedLoopFitOptions::trace_weight): after each sample's biomarkers, K
+// points of the LV volume at the limit cycle relative to the FOM's, equal to what a query of that
+// sample to its limit cycle gives, and their Jacobian predicts how they move with the weights, as
+// the biomarkers' does.
+TEST(ClosedLoopFit, VolumeTraceRowsAreTheLimitCycleVolumesAndTheirJacobianHolds) {
+  training::TrainingSet set = shipped_set();
+  auto o = lv_options();
+  o.trace_weight = 1.0;
+  o.trace_points = 8;
+  const std::size_t rows = 4 + 8;
+  std::ostringstream log;
+  const auto base = training::closed_loop_linearization(set, o, log);
+  ASSERT_EQ(base.e.size(), static_cast<Eigen::Index>(4 * rows));
+  const std::size_t lv = set.model.chamber_index("LV");
+  const int steps = set.chambers[lv].steps;
+  const surrogate::Emulator emulator(set.model);
+  for (std::size_t s = 0; s < 4; ++s) {
+    std::vector<std::string> ov = set.overrides[s];
+    ov.push_back("circulation.cycle_tolerance=1e-7");
+    ov.push_back("circulation.max_beats=400");
+    const auto r = emulator.query(ov);
+    const auto& V = r.last_beat.column("V_LV");
+    for (int j = 0; j < 8; ++j) {
+      const int k = static_cast<int>(std::lround(j * steps / 8.0));
+      const double expected = V.at(k) / set.volume[lv][s][k] - 1.0;
+      EXPECT_NEAR(base.e[static_cast<Eigen::Index>(s * rows + 4 + j)], expected, 2e-5) << "sample " << s << " point " << j;
+    }
+  }
+  auto& L = set.model.chambers[lv].layers.back();
+  Eigen::VectorXd dw(base.J.cols());
+  for (Eigen::Index p = 0; p < dw.size(); ++p) dw[p] = std::sin(1.7 * static_cast<double>(p) + 0.3);
+  dw *= 0.002 / (base.J * dw).cwiseAbs().maxCoeff();
+  for (std::size_t k = 0; k < L.W.size(); ++k) L.W[k] += dw[static_cast<Eigen::Index>(k)];
+  for (std::size_t k = 0; k < L.b.size(); ++k) L.b[k] += dw[static_cast<Eigen::Index>(L.W.size() + k)];
+  const auto moved = training::closed_loop_linearization(set, o, log);
+  const Eigen::VectorXd actual = moved.e - base.e;
+  const Eigen::VectorXd predicted = base.J * dw;
+  EXPECT_LT((actual - predicted).norm(), 0.01 * actual.norm()) << "actual " << actual.transpose() << "\npredicted "
+                                                               << predicted.transpose();
+  o.trace_points = 0;
+  EXPECT_THROW(training::closed_loop_linearization(set, o, log), InputError);
+}

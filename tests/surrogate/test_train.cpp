@@ -393,6 +393,29 @@ TEST(Train, ClosedLoopBiomarkerWeightsFromTheSpec) {
   }
 }
 
+// closed_loop_fit_trace_weight and _trace_points (ClosedLoopFitOptions::trace_weight): off by
+// default, read from the spec, checked; and the training set keeps the FOM volumes they compare with.
+TEST(Train, ClosedLoopTraceKeysFromTheSpec) {
+  const auto plain = training::parse_train_spec(kSpec, "toy.toml");
+  EXPECT_EQ(plain.closed_loop_fit_trace_weight, 0.0);
+  const auto spec = training::parse_train_spec(
+      std::string(kSpec) + "closed_loop_fit_trace_weight = 2.0\nclosed_loop_fit_trace_points = 16\n", "toy.toml");
+  EXPECT_DOUBLE_EQ(spec.closed_loop_fit_trace_weight, 2.0);
+  EXPECT_EQ(spec.closed_loop_fit_trace_points, 16);
+  for (const char* bad : {"closed_loop_fit_trace_weight = -1.0", "closed_loop_fit_trace_points = 0"}) {
+    EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + bad + "\n", "toy.toml"), heartemu::InputError) << bad;
+  }
+  const auto set = training_set(kSpec);
+  ASSERT_EQ(set.volume.size(), set.model.chambers.size());
+  for (std::size_t c = 0; c < set.volume.size(); ++c) {
+    ASSERT_EQ(set.volume[c].size(), set.stretch[c].size());
+    for (std::size_t s = 0; s < set.volume[c].size(); ++s) {
+      ASSERT_EQ(set.volume[c][s].size(), set.stretch[c][s].size());
+      for (double v : set.volume[c][s]) EXPECT_GT(v, 1.0) << set.model.chambers[c].name;  // mL
+    }
+  }
+}
+
 // closed_loop_fit_early_stopping needs the validation samples out of the fit.
 TEST(Train, ClosedLoopEarlyStoppingNeedsValidationOutOfTheFit) {
   const auto spec = training::parse_train_spec(std::string(kSpec) + "closed_loop_fit_early_stopping = true\n", "toy.toml");

@@ -107,6 +107,15 @@ TEST(LumpedEmulator, FifthHeldOutSetWithinTheIssueLimits) {
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 
+// The sixth set was drawn in session 15 and first met a model in session 16 (the shipped one, as
+// the baseline of that session's candidates): it FAILS, ESV_LV 2.69 % at sample 6 (3 of 28 points
+// above 2 %) and ESV_RV 2.25 % (docs/emulators.md §7, item 25).
+TEST(LumpedEmulator, SixthHeldOutSetWithinTheIssueLimits) {
+  const auto pairs = shipped_pairs("lumped_emulator_sixth.csv");
+  ASSERT_EQ(pairs.size(), 28u);  // 28 periodic of 30
+  check(compare_pairs(pairs), 0.02, 0.05);
+}
+
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {
   const auto pairs = shipped_pairs("lumped_emulator_live0d.csv");
   ASSERT_EQ(pairs.size(), 4u);

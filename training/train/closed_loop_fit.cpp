@@ -71,7 +71,8 @@ Extreme extreme_of(const std::string& b) {
   return {};
 }
 
-/// A sample's emulator at its limit cycle: the state at a beat start and the biomarkers (options order).
+/// A sample's emulator at its limit cycle: the state at a beat start, the biomarkers (options order)
+/// and after them the volume-trace points of the fitted chambers (ClosedLoopFitOptions::trace_weight).
 struct CycleState {
   bool ok = false;
   std::vector<double> state;
@@ -124,6 +125,19 @@ class ClosedLoopFit {
     }
     for (double w : o.biomarker_weights) {
       if (!(w >= 0.0) || !std::isfinite(w)) throw InputError("closed-loop fit: a biomarker weight must be finite and >= 0");
+    }
+    if (!(o.trace_weight >= 0.0) || !std::isfinite(o.trace_weight) || o.trace_points < 1) {
+      throw InputError("closed-loop fit: trace_weight must be finite and >= 0, trace_points >= 1");
+    }
+    if (o.trace_weight > 0.0) {
+      const int steps = set.chambers.front().steps;
+      if (o.trace_points > steps) throw InputError("closed-loop fit: trace_points above the " + std::to_string(steps) + " steps of a beat");
+      for (int j = 0; j < o.trace_points; ++j) {
+        trace_steps_.push_back(static_cast<std::size_t>(std::lround(static_cast<double>(j) * steps / o.trace_points)));
+      }
+      for (std::size_t c : fit_chambers_) {
+        if (c >= set.volume.size()) throw InputError("closed-loop fit: the training set has no volume traces");
+      }
     }
   }
 
@@ -255,6 +269,7 @@ class ClosedLoopFit {
         cs.ok = r.converged;
         cs.state = r.final_state;
         cs.B = biomarker_values(r, o_.biomarkers);
+        append_trace(r.last_beat, cs.B);
       } catch (const SolverError&) {
         cs.ok = false;
       }
@@ -262,11 +277,48 @@ class ClosedLoopFit {
     });
   }
 
-  double error(const CycleState& cs, std::size_t s, std::size_t b) const {
-    return cs.B[b] / set_.biomarkers[s].at(o_.biomarkers[b]) - 1.0;
+  /// Residual rows per sample: the biomarkers, then K trace points per fitted chamber.
+  std::size_t rows_per_sample() const { return o_.biomarkers.size() + fit_chambers_.size() * trace_steps_.size(); }
+  /// The FOM's value of a sample's row r.
+  double fom_value(std::size_t s, std::size_t r) const {
+    const std::size_t nb = o_.biomarkers.size();
+    if (r < nb) return set_.biomarkers[s].at(o_.biomarkers[r]);
+    const std::size_t j = r - nb, K = trace_steps_.size();
+    return set_.volume[fit_chambers_[j / K]][s][trace_steps_[j % K]];
   }
+  double error(const CycleState& cs, std::size_t s, std::size_t r) const { return cs.B[r] / fom_value(s, r) - 1.0; }
   /// ω_b (ClosedLoopFitOptions::biomarker_weights).
   double omega(std::size_t b) const { return o_.biomarker_weights.empty() ? 1.0 : o_.biomarker_weights[b]; }
+  /// The weight of row r in Φ's first term: ω_b, or √(τ/K) for a trace point.
+  double row_weight(std::size_t r) const {
+    return r < o_.biomarkers.size() ? omega(r) : std::sqrt(o_.trace_weight / static_cast<double>(trace_steps_.size()));
+  }
+  /// Appends V_X at the trace steps of every fitted chamber to B.
+  void append_trace(const ColumnTable& beat, std::vector<double>& B) const {
+    for (std::size_t c : fit_chambers_) {
+      if (trace_steps_.empty()) break;
+      const std::string column = "V_" + set_.model.chambers[c].name;
+      if (!beat.has(column)) throw InputError("closed-loop fit: no column " + column + " in a query");
+      const auto& v = beat.column(column);
+      for (std::size_t k : trace_steps_) B.push_back(v.at(k));
+    }
+  }
+  /// RMS of the relative trace errors per fitted chamber over `samples` (empty without traces).
+  std::vector<double> trace_rms(const std::vector<std::size_t>& samples, const std::vector<CycleState>& states) const {
+    std::vector<double> rms;
+    if (trace_steps_.empty()) return rms;
+    const std::size_t nb = o_.biomarkers.size(), K = trace_steps_.size();
+    for (std::size_t ci = 0; ci < fit_chambers_.size(); ++ci) {
+      double sum = 0.0;
+      std::size_t n = 0;
+      for (std::size_t s : samples) {
+        if (!states[s].ok) continue;
+        for (std::size_t j = 0; j < K; ++j) sum += std::pow(error(states[s], s, nb + ci * K + j), 2), ++n;
+      }
+      rms.push_back(n == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(n)));
+    }
+    return rms;
+  }
   std::vector<double> max_errors(const std::vector<std::size_t>& samples, const std::vector<CycleState>& states) const {
     std::vector<double> m(o_.biomarkers.size(), 0.0);
     for (std::size_t s : samples) {
@@ -292,7 +344,8 @@ class ClosedLoopFit {
     std::size_t n = 0;
     for (std::size_t s : validation_) {
       if (!states[s].ok) return std::numeric_limits<double>::infinity();
-      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) sum += std::pow(omega(b) * error(states[s], s, b), 2), ++n;
+      for (std::size_t r = 0; r < rows_per_sample(); ++r) sum += std::pow(row_weight(r) * error(states[s], s, r), 2);
+      n += o_.biomarkers.size();
     }
     return n == 0 ? 0.0 : sum / static_cast<double>(n);
   }
@@ -310,7 +363,7 @@ class ClosedLoopFit {
   double objective(const surrogate::EmulatorModel& model, const std::vector<CycleState>& states) const {
     double phi = 0.0;
     for (std::size_t s : train_) {
-      for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) phi += std::pow(omega(b) * error(states[s], s, b), 2);
+      for (std::size_t r = 0; r < rows_per_sample(); ++r) phi += std::pow(row_weight(r) * error(states[s], s, r), 2);
     }
     phi /= static_cast<double>(train_.size() * o_.biomarkers.size());
     if (o_.bias_weight > 0.0) {
@@ -331,13 +384,13 @@ class ClosedLoopFit {
   /// The closed-loop errors of the training samples at their limit cycles and their Jacobian in the
   /// weights (closed_loop_linearization).
   ClosedLoopLinearization linearize() {
-    const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size();
+    const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size(), nr = rows_per_sample();
     // Closed loop: per sample, the two-beat map's derivatives in the state and in every weight.
     const std::size_t nx = states_[train_.front()].state.size();
     std::vector<Eigen::MatrixXd> dPhi_dx(ns), dB_dx(ns), dPhi_dw(ns), dB_dw(ns);
     std::vector<Eigen::VectorXd> Phi0(ns), B0(ns);
     for (std::size_t i = 0; i < ns; ++i) {
-      dPhi_dx[i].resize(nx, nx), dB_dx[i].resize(nb, nx), dPhi_dw[i].resize(nx, np), dB_dw[i].resize(nb, np);
+      dPhi_dx[i].resize(nx, nx), dB_dx[i].resize(nr, nx), dPhi_dw[i].resize(nx, np), dB_dw[i].resize(nr, np);
     }
     // Two beats from x0, the second recorded. Its biomarkers are read at the sample where the base
     // run of the sample has its extreme (the envelope theorem: d(min V)/dw = ∂V(t*)/∂w), so that
@@ -363,6 +416,10 @@ class ClosedLoopFit {
         }
         B[static_cast<Eigen::Index>(b)] = v.at(at[i][b]);
       }
+      std::vector<double> trace;  // fixed steps: no extreme to track
+      append_trace(r.last_beat, trace);
+      B.conservativeResize(static_cast<Eigen::Index>(nr));
+      for (std::size_t j = 0; j < trace.size(); ++j) B[static_cast<Eigen::Index>(nb + j)] = trace[j];
     };
     // Base runs, then the columns of the states and of the weights (one emulator per weight).
     try {
@@ -398,8 +455,8 @@ class ClosedLoopFit {
       throw SolverError(std::string("closed-loop fit: a two-beat run failed: ") + e.what());
     }
     ClosedLoopLinearization lin;
-    lin.J.resize(static_cast<Eigen::Index>(ns * nb), static_cast<Eigen::Index>(np));
-    lin.e.resize(static_cast<Eigen::Index>(ns * nb));
+    lin.J.resize(static_cast<Eigen::Index>(ns * nr), static_cast<Eigen::Index>(np));
+    lin.e.resize(static_cast<Eigen::Index>(ns * nr));
     for (std::size_t i = 0; i < ns; ++i) {
       const std::size_t s = train_[i];
       // (I − M) dx = ∂Φ₂/∂w with c·dx = 0, in least squares (c depends on the case only: kept).
@@ -412,10 +469,9 @@ class ClosedLoopFit {
       rhs.topRows(nx) = dPhi_dw[i];
       const Eigen::MatrixXd dx_dw = K.colPivHouseholderQr().solve(rhs);
       const Eigen::MatrixXd dB = dB_dw[i] + dB_dx[i] * dx_dw;
-      for (std::size_t b = 0; b < nb; ++b) {
-        const double fom = set_.biomarkers[s].at(o_.biomarkers[b]);
-        lin.J.row(i * nb + b) = dB.row(b) / fom;
-        lin.e[i * nb + b] = error(states_[s], s, b);
+      for (std::size_t r = 0; r < nr; ++r) {
+        lin.J.row(static_cast<Eigen::Index>(i * nr + r)) = dB.row(static_cast<Eigen::Index>(r)) / fom_value(s, r);
+        lin.e[static_cast<Eigen::Index>(i * nr + r)] = error(states_[s], s, r);
       }
     }
     return lin;
@@ -427,14 +483,14 @@ class ClosedLoopFit {
   /// residual vector whose squared norm is Φ).
   void normal_equations(Eigen::MatrixXd& A, Eigen::VectorXd& g) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size();
+    const std::size_t np = weights_.size(), nb = o_.biomarkers.size(), ns = train_.size(), nr = rows_per_sample();
     const double re = 1.0 / std::sqrt(static_cast<double>(ns * nb));
     ClosedLoopLinearization lin = linearize();
-    for (std::size_t i = 0; i < ns; ++i) {  // rows ω_b e_{s,b}
-      for (std::size_t b = 0; b < nb; ++b) {
-        const auto row = static_cast<Eigen::Index>(i * nb + b);
-        lin.J.row(row) *= omega(b);
-        lin.e[row] *= omega(b);
+    for (std::size_t i = 0; i < ns; ++i) {  // rows ω_b e_{s,b}, then √(τ/K) e of the trace points
+      for (std::size_t r = 0; r < nr; ++r) {
+        const auto row = static_cast<Eigen::Index>(i * nr + r);
+        lin.J.row(row) *= row_weight(r);
+        lin.e[row] *= row_weight(r);
       }
     }
     const Eigen::MatrixXd J = re * lin.J;
@@ -448,8 +504,8 @@ class ClosedLoopFit {
       Eigen::MatrixXd Jb = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nb), static_cast<Eigen::Index>(np));
       Eigen::VectorXd Rb = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nb));
       for (std::size_t i = 0; i < ns; ++i) {
-        Jb += rb * lin.J.middleRows(static_cast<Eigen::Index>(i * nb), static_cast<Eigen::Index>(nb));
-        Rb += rb * lin.e.segment(static_cast<Eigen::Index>(i * nb), static_cast<Eigen::Index>(nb));
+        Jb += rb * lin.J.middleRows(static_cast<Eigen::Index>(i * nr), static_cast<Eigen::Index>(nb));
+        Rb += rb * lin.e.segment(static_cast<Eigen::Index>(i * nr), static_cast<Eigen::Index>(nb));
       }
       A.noalias() += Jb.transpose() * Jb;
       g.noalias() += Jb.transpose() * Rb;
@@ -499,6 +555,10 @@ class ClosedLoopFit {
   void say(const std::string& when, double phi, const std::vector<double>& train, const std::vector<double>& validation) {
     progress_ << "train: closed-loop fit " << when << ": objective " << format_number(phi) << "; max rel. training";
     for (std::size_t b = 0; b < train.size(); ++b) progress_ << " " << o_.biomarkers[b] << " " << format_number(100.0 * train[b]) << "%";
+    const std::vector<double> rms = trace_rms(train_, states_);
+    for (std::size_t ci = 0; ci < rms.size(); ++ci) {
+      progress_ << " V_" << set_.model.chambers[fit_chambers_[ci]].name << " trace RMS " << format_number(100.0 * rms[ci]) << "%";
+    }
     if (validation_.empty()) {
       progress_ << "\n" << std::flush;
       return;
@@ -519,6 +579,7 @@ class ClosedLoopFit {
   std::vector<std::size_t> added_;  ///< added trajectories of the training split (teacher-forced term only)
   std::vector<CycleState> states_;  ///< per set sample
   std::map<std::size_t, std::vector<double>> volume_gradients_;  ///< per set sample (volume_gradient)
+  std::vector<std::size_t> trace_steps_;  ///< steps of the beat with a trace point (empty: no trace rows)
 };
 
 }  // namespace

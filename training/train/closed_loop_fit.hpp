@@ -47,6 +47,13 @@ struct ClosedLoopFitOptions {
   /// κ: weight of the squared mean error per biomarker over the fitted samples (the systematic
   /// offset), added to Φ as κ Σ_b (mean_s e_{s,b})²; 0 = off.
   double bias_weight = 0.0;
+  /// τ: weight of the volume traces of the fitted chambers at the limit cycle, added to Φ's first
+  /// term as rows √(τ/K) (V(t_k)/V^FOM(t_k) − 1) at K = trace_points evenly spaced steps of the beat
+  /// (k = round(j·steps/K), j < K), so that τ = 1 weighs each chamber's whole trace like one
+  /// biomarker. The biomarkers are 8 numbers per sample; the traces ask for the whole PV loop, which
+  /// leaves the weights less freedom to meet the biomarkers in ways that do not carry over. 0 = off.
+  double trace_weight = 0.0;
+  int trace_points = 32;
   double cycle_tolerance = 1e-7;             ///< of the limit-cycle runs
   int max_beats = 400;
   double weight_step = 1e-4;                 ///< forward-difference step of a weight
@@ -76,7 +83,7 @@ struct ClosedLoopFitReport {
 };
 
 /// What an iteration linearizes: the closed-loop errors e (rows: training sample-major, then
-/// options.biomarkers) at the limit cycles of set.model, and J = de/dw, w the weights of the last
+/// options.biomarkers, then with trace_weight > 0 the trace points of each fitted chamber, unweighted) at the limit cycles of set.model, and J = de/dw, w the weights of the last
 /// options.layers layers of options.chambers (in that order; per chamber and layer the W entries
 /// row-major, then b).
 struct ClosedLoopLinearization {

@@ -125,6 +125,12 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   }
   s.closed_loop_fit_layers = t["closed_loop_fit_layers"].value_or(s.closed_loop_fit_layers);
   s.closed_loop_fit_bias_weight = t["closed_loop_fit_bias_weight"].value_or(s.closed_loop_fit_bias_weight);
+  s.closed_loop_fit_trace_weight = t["closed_loop_fit_trace_weight"].value_or(s.closed_loop_fit_trace_weight);
+  s.closed_loop_fit_trace_points = t["closed_loop_fit_trace_points"].value_or(s.closed_loop_fit_trace_points);
+  if (!(s.closed_loop_fit_trace_weight >= 0.0) || !std::isfinite(s.closed_loop_fit_trace_weight) ||
+      s.closed_loop_fit_trace_points < 1) {
+    throw InputError(label + ": [training] closed_loop_fit_trace_weight must be >= 0 and closed_loop_fit_trace_points >= 1");
+  }
   assign_array(t["closed_loop_fit_chambers"].as_array(), s.closed_loop_fit_chambers, std::string());
   if (const auto node = t["closed_loop_fit_biomarker_weights"]; node) {
     const toml::table* weights = node.as_table();
@@ -493,14 +499,15 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
   for (const auto& c : cases) {
     if (std::abs(c.setup.circulation.T_HB - T) > 1e-12) throw InputError(dataset_dir + ": T_HB varies across samples");
   }
-  std::vector<std::vector<std::vector<double>>> lambdas;  // [chamber][sample][step]
+  std::vector<std::vector<std::vector<double>>> lambdas, volumes;  // [chamber][sample][step]
   for (std::size_t c = 0; c < m.chambers.size(); ++c) {
     surrogate::ChamberNet& net = m.chambers[c];
     ChamberTrajectories tr;
     tr.steps = steps;
     tr.features = net.input_size() - net.latent;
     const std::string X = net.name;
-    std::vector<std::vector<double>> lambda(n, std::vector<double>(steps)), P(n, std::vector<double>(steps));
+    std::vector<std::vector<double>> lambda(n, std::vector<double>(steps)), P(n, std::vector<double>(steps)),
+        V(n, std::vector<double>(steps));
     double scale = 0.0, d_max = 0.0;
     for (std::size_t s = 0; s < n; ++s) {
       const ColumnTable& ser = samples[s].series;
@@ -510,7 +517,8 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
       }
       for (int k = 0; k < steps; ++k) {
         const double tk = k * m.dt;
-        lambda[s][k] = lumped::fibre_stretch(interpolate(ser.column("t"), ser.column("V_" + X), tk), cases[s].walls[c].geometry);
+        V[s][k] = interpolate(ser.column("t"), ser.column("V_" + X), tk);
+        lambda[s][k] = lumped::fibre_stretch(V[s][k], cases[s].walls[c].geometry);
         P[s][k] = interpolate(ser.column("t"), ser.column("P_" + X), tk);
         scale = std::max(scale, std::abs(P[s][k]));
         d_max = std::max(d_max, surrogate::raw_calcium_drive(cases[s].queries[c], surrogate::mean_calcium(cases[s].queries[c], tk),
@@ -531,8 +539,10 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     }
     set.chambers.push_back(std::move(tr));
     lambdas.push_back(std::move(lambda));
+    volumes.push_back(std::move(V));
   }
   set.stretch = std::move(lambdas);
+  set.volume = std::move(volumes);
   set.beat_period = T;
   if (spec.augment_stage == "fit") augment_training_set(spec, set);
   return set;
@@ -851,6 +861,8 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     o.early_stopping = spec.closed_loop_fit_early_stopping;
     o.layers = spec.closed_loop_fit_layers;
     o.bias_weight = spec.closed_loop_fit_bias_weight;
+    o.trace_weight = spec.closed_loop_fit_trace_weight;
+    o.trace_points = spec.closed_loop_fit_trace_points;
     if (!spec.closed_loop_fit_biomarker_weights.empty()) {
       for (const auto& b : o.biomarkers) {
         const auto it = spec.closed_loop_fit_biomarker_weights.find(b);

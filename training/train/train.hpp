@@ -145,6 +145,10 @@ struct TrainSpec {
   /// κ of the closed-loop fit: weight of each biomarker's squared mean error over the fitted samples
   /// (ClosedLoopFitOptions::bias_weight); 0 = off.
   double closed_loop_fit_bias_weight = 0.0;
+  /// τ and K of the closed-loop fit's volume-trace residuals (ClosedLoopFitOptions::trace_weight,
+  /// trace_points); 0 = off.
+  double closed_loop_fit_trace_weight = 0.0;
+  int closed_loop_fit_trace_points = 32;
   /// ω_b of the closed-loop fit by biomarker name ([training] closed_loop_fit_biomarker_weights =
   /// { Qmax_AV = 0.4, ... }; ClosedLoopFitOptions::biomarker_weights); a biomarker not named has 1.
   std::map<std::string, double> closed_loop_fit_biomarker_weights;
@@ -192,6 +196,9 @@ struct TrainingSet {
   /// The dataset samples' fibre stretch λ_f at t = k dt of the recorded beat, [chamber][sample][step]
   /// (the augmentation's stretch histories).
   std::vector<std::vector<std::vector<double>>> stretch;
+  /// The dataset samples' cavity volume V [mL] at the same steps, [chamber][sample][step] (the
+  /// closed-loop fit's trace residuals, ClosedLoopFitOptions::trace_weight).
+  std::vector<std::vector<std::vector<double>>> volume;
   double beat_period = 0.0;         ///< T_HB [s]
 };
 
