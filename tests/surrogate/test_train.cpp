@@ -416,6 +416,27 @@ TEST(Train, ClosedLoopTraceKeysFromTheSpec) {
   }
 }
 
+// learning_rate_decay: constant rate by default, a factor in (0, 1]; with it the first fit moves the
+// weights differently from the constant rate (same seed, same iterations).
+TEST(Train, LearningRateDecayFromTheSpec) {
+  EXPECT_EQ(training::parse_train_spec(kSpec, "toy.toml").learning_rate_decay, 1.0);
+  for (const char* bad : {"learning_rate_decay = 0.0", "learning_rate_decay = 1.5", "learning_rate_decay = -0.1"}) {
+    EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + bad + "\n", "toy.toml"), heartemu::InputError) << bad;
+  }
+  auto spec = training::parse_train_spec(kSpec, "toy.toml");
+  spec.adam_iterations = 20;
+  spec.lbfgs_iterations = 0;
+  spec.threads = 1;
+  std::ostringstream log;
+  training::TrainingSet constant = training::build_training_set(spec, dataset());
+  training::fit_chambers(spec, constant, log, "");
+  spec.learning_rate_decay = 0.01;
+  training::TrainingSet decayed = training::build_training_set(spec, dataset());
+  training::fit_chambers(spec, decayed, log, "");
+  ASSERT_EQ(constant.model.chambers.size(), decayed.model.chambers.size());
+  EXPECT_NE(constant.model.chambers[0].layers.front().W, decayed.model.chambers[0].layers.front().W);
+}
+
 // closed_loop_fit_early_stopping needs the validation samples out of the fit.
 TEST(Train, ClosedLoopEarlyStoppingNeedsValidationOutOfTheFit) {
   const auto spec = training::parse_train_spec(std::string(kSpec) + "closed_loop_fit_early_stopping = true\n", "toy.toml");

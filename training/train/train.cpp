@@ -85,6 +85,10 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   s.warmup_beats = t["warmup_beats"].value_or(s.warmup_beats);
   s.adam_iterations = t["adam_iterations"].value_or(s.adam_iterations);
   s.learning_rate = t["learning_rate"].value_or(s.learning_rate);
+  s.learning_rate_decay = t["learning_rate_decay"].value_or(s.learning_rate_decay);
+  if (!(s.learning_rate_decay > 0.0) || s.learning_rate_decay > 1.0) {
+    throw InputError(label + ": [training] learning_rate_decay must be in (0, 1]");
+  }
   s.lbfgs_iterations = t["lbfgs_iterations"].value_or(s.lbfgs_iterations);
   s.patience = t["patience"].value_or(s.patience);
   s.validation_fraction = t["validation_fraction"].value_or(s.validation_fraction);
@@ -834,6 +838,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     biomarker_spec.biomarker_diagonal = spec.biomarker_diagonal;
     biomarker_spec.adam_iterations = spec.biomarker_iterations;
     biomarker_spec.learning_rate = spec.biomarker_learning_rate;
+    biomarker_spec.learning_rate_decay = 1.0;
     progress << "train: biomarker fine-tuning (weight " << format_number(spec.biomarker_weight) << ")\n";
     report = fit_chambers(biomarker_spec, set, progress, out_path + ".checkpoint");
     TrainSpec round_spec = biomarker_spec;
@@ -848,6 +853,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   if (spec.relative_floor > 0.0) {
     TrainSpec relative_spec = spec;
     relative_spec.adam_iterations = spec.relative_iterations;
+    relative_spec.learning_rate_decay = 1.0;
     progress << "train: relative fine-tuning (floor " << format_number(spec.relative_floor) << ")\n";
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
   }
@@ -889,6 +895,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     const double T = steps * set.model.dt;
     TrainSpec round_spec = spec.relative_floor > 0.0 ? spec : mse_spec;
     round_spec.adam_iterations = spec.closed_loop_iterations;
+    round_spec.learning_rate_decay = 1.0;
     // The closed-loop test errors before each round (progress only; the model file stores the final ones).
     auto test_errors = [&](const std::string& when) {
       if (test_dataset.empty()) return;

@@ -63,6 +63,10 @@ struct TrainSpec {
   int warmup_beats = 1;
   int adam_iterations = 300;
   double learning_rate = 5e-3;
+  /// Adam's learning rate of the first fit (the squared error of P̄) falls exponentially from
+  /// learning_rate to learning_rate × learning_rate_decay over its adam_iterations (1 = constant;
+  /// the later stages keep their own constant rates).
+  double learning_rate_decay = 1.0;
   int lbfgs_iterations = 60;
   int patience = 100;              ///< Adam iterations without a better validation loss
   double validation_fraction = 0.125;

@@ -223,6 +223,10 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     double train_loss = 0.0;
     torch::optim::Adam adam(n.parameters(), torch::optim::AdamOptions(spec.learning_rate));
     for (int it = 1; it <= spec.adam_iterations; ++it) {
+      if (spec.learning_rate_decay != 1.0) {  // TrainSpec::learning_rate_decay: exponential from learning_rate
+        const double lr = spec.learning_rate * std::pow(spec.learning_rate_decay, (it - 1.0) / std::max(1, spec.adam_iterations - 1));
+        for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      }
       adam.zero_grad();
       Tensor loss = loss_of(n, train);
       loss.backward();
