@@ -116,6 +116,14 @@ TEST(LumpedEmulator, SixthHeldOutSetWithinTheIssueLimits) {
   check(compare_pairs(pairs), 0.02, 0.05);
 }
 
+// Drawn in session 16 to check the three-emulator mean of item 25 (d); the shipped model FAILS here
+// on ESV_LV only (2.24 % at sample 5, 1 of 30 points above 2 %).
+TEST(LumpedEmulator, SeventhHeldOutSetWithinTheIssueLimits) {
+  const auto pairs = shipped_pairs("lumped_emulator_seventh.csv");
+  ASSERT_EQ(pairs.size(), 30u);  // 30 periodic of 30
+  check(compare_pairs(pairs), 0.02, 0.05);
+}
+
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {
   const auto pairs = shipped_pairs("lumped_emulator_live0d.csv");
   ASSERT_EQ(pairs.size(), 4u);
