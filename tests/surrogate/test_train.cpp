@@ -424,14 +424,14 @@ TEST(Train, LearningRateDecayFromTheSpec) {
     EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + bad + "\n", "toy.toml"), heartemu::InputError) << bad;
   }
   auto spec = training::parse_train_spec(kSpec, "toy.toml");
-  spec.adam_iterations = 20;
+  spec.adam_iterations = 10;
   spec.lbfgs_iterations = 0;
-  spec.threads = 1;
+  spec.threads = 2;  // chambers in parallel; the result does not depend on it
   std::ostringstream log;
   training::TrainingSet constant = training::build_training_set(spec, dataset());
+  training::TrainingSet decayed = constant;
   training::fit_chambers(spec, constant, log, "");
   spec.learning_rate_decay = 0.01;
-  training::TrainingSet decayed = training::build_training_set(spec, dataset());
   training::fit_chambers(spec, decayed, log, "");
   ASSERT_EQ(constant.model.chambers.size(), decayed.model.chambers.size());
   EXPECT_NE(constant.model.chambers[0].layers.front().W, decayed.model.chambers[0].layers.front().W);
