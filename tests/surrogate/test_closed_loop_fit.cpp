@@ -45,6 +45,18 @@ training::ClosedLoopFitOptions lv_options() {
   return o;
 }
 
+/// A step of `layer` along a fixed direction that mixes every weight (deterministic), scaled so that
+/// the largest change J·Δw predicts is 0.2 % of a row: well above the forward-difference noise, small
+/// enough to stay linear. Applied in place; returns Δw.
+Eigen::VectorXd step_along_mixed_direction(const training::ClosedLoopLinearization& lin, surrogate::DenseLayer& layer) {
+  Eigen::VectorXd dw(lin.J.cols());
+  for (Eigen::Index p = 0; p < dw.size(); ++p) dw[p] = std::sin(1.7 * static_cast<double>(p) + 0.3);
+  dw *= 0.002 / (lin.J * dw).cwiseAbs().maxCoeff();
+  for (std::size_t k = 0; k < layer.W.size(); ++k) layer.W[k] += dw[static_cast<Eigen::Index>(k)];
+  for (std::size_t k = 0; k < layer.b.size(); ++k) layer.b[k] += dw[static_cast<Eigen::Index>(layer.W.size() + k)];
+  return dw;
+}
+
 }  // namespace
 
 // The limit cycle moves with the weights as (I − M)⁻¹ ∂Φ₂/∂w says, at fixed blood volume: a step of
@@ -59,15 +71,9 @@ TEST(ClosedLoopFit, JacobianPredictsTheLimitCycleChange) {
   ASSERT_EQ(base.e.size(), 4 * 4);
   auto& L = set.model.chambers[set.model.chamber_index("LV")].layers.back();
   ASSERT_EQ(base.J.cols(), static_cast<Eigen::Index>(L.W.size() + L.b.size()));
-  // A direction that mixes every weight (deterministic), scaled so that the largest predicted change
-  // is 0.2 % of a biomarker: well above the forward-difference noise, small enough to stay linear.
   // Measured misfit 0.1 % (0.4 % for a 1 % change); read at the extremes' own samples it was 30 %
   // (ESV_LV: the kink at the beat's boundary, closed_loop_fit.cpp).
-  Eigen::VectorXd dw(base.J.cols());
-  for (Eigen::Index p = 0; p < dw.size(); ++p) dw[p] = std::sin(1.7 * static_cast<double>(p) + 0.3);
-  dw *= 0.002 / (base.J * dw).cwiseAbs().maxCoeff();
-  for (std::size_t k = 0; k < L.W.size(); ++k) L.W[k] += dw[static_cast<Eigen::Index>(k)];
-  for (std::size_t k = 0; k < L.b.size(); ++k) L.b[k] += dw[static_cast<Eigen::Index>(L.W.size() + k)];
+  const Eigen::VectorXd dw = step_along_mixed_direction(base, L);
   const auto moved = training::closed_loop_linearization(set, o, log);
   const Eigen::VectorXd actual = moved.e - base.e;
   const Eigen::VectorXd predicted = base.J * dw;
@@ -213,12 +219,7 @@ TEST(ClosedLoopFit, VolumeTraceRowsAreTheLimitCycleVolumesAndTheirJacobianHolds)
       EXPECT_NEAR(base.e[static_cast<Eigen::Index>(s * rows + 4 + j)], expected, 2e-5) << "sample " << s << " point " << j;
     }
   }
-  auto& L = set.model.chambers[lv].layers.back();
-  Eigen::VectorXd dw(base.J.cols());
-  for (Eigen::Index p = 0; p < dw.size(); ++p) dw[p] = std::sin(1.7 * static_cast<double>(p) + 0.3);
-  dw *= 0.002 / (base.J * dw).cwiseAbs().maxCoeff();
-  for (std::size_t k = 0; k < L.W.size(); ++k) L.W[k] += dw[static_cast<Eigen::Index>(k)];
-  for (std::size_t k = 0; k < L.b.size(); ++k) L.b[k] += dw[static_cast<Eigen::Index>(L.W.size() + k)];
+  const Eigen::VectorXd dw = step_along_mixed_direction(base, set.model.chambers[lv].layers.back());
   const auto moved = training::closed_loop_linearization(set, o, log);
   const Eigen::VectorXd actual = moved.e - base.e;
   const Eigen::VectorXd predicted = base.J * dw;

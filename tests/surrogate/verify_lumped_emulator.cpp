@@ -75,53 +75,53 @@ std::vector<RunPair> shipped_pairs(const std::string& file) {
   return pairs_from_export(shipped(), std::string(HEARTEMU_SOURCE_DIR) + "/models/" + file);
 }
 
+enum class Pairs { at_least, exactly };
+
+/// The shipped emulator on the periodic samples of models/<file> (`count` of them, at least or
+/// exactly) within the issue's limits: 2 % for the volumes and pressures, 5 % for the Qmax.
+void check_held_out_set(const std::string& file, std::size_t count, Pairs how) {
+  const auto pairs = shipped_pairs(file);
+  if (how == Pairs::exactly) {
+    ASSERT_EQ(pairs.size(), count);
+  } else {
+    ASSERT_GE(pairs.size(), count);
+  }
+  check(compare_pairs(pairs), 0.02, 0.05);
+}
+
 }  // namespace
 
 TEST(LumpedEmulator, HeldOutErrorsWithinTheIssueLimits) {
-  const auto pairs = shipped_pairs("lumped_emulator_test.csv");
-  ASSERT_GE(pairs.size(), 20u);  // the issue's 20 held-out samples (28 periodic of 30)
-  check(compare_pairs(pairs), 0.02, 0.05);
+  check_held_out_set("lumped_emulator_test.csv", 20, Pairs::at_least);  // the issue's 20 held-out samples (28 periodic of 30)
 }
 
 TEST(LumpedEmulator, SecondHeldOutSetWithinTheIssueLimits) {
-  const auto pairs = shipped_pairs("lumped_emulator_confirm.csv");
-  ASSERT_GE(pairs.size(), 20u);  // 29 periodic of 30
-  check(compare_pairs(pairs), 0.02, 0.05);
+  check_held_out_set("lumped_emulator_confirm.csv", 20, Pairs::at_least);  // 29 periodic of 30
 }
 
 TEST(LumpedEmulator, ThirdHeldOutSetWithinTheIssueLimits) {
-  const auto pairs = shipped_pairs("lumped_emulator_third.csv");
-  ASSERT_GE(pairs.size(), 20u);  // 28 periodic of 30
-  check(compare_pairs(pairs), 0.02, 0.05);
+  check_held_out_set("lumped_emulator_third.csv", 20, Pairs::at_least);  // 28 periodic of 30
 }
 
 TEST(LumpedEmulator, FourthHeldOutSetWithinTheIssueLimits) {
-  const auto pairs = shipped_pairs("lumped_emulator_fourth.csv");
-  ASSERT_EQ(pairs.size(), 30u);  // 30 periodic of 30
-  check(compare_pairs(pairs), 0.02, 0.05);
+  check_held_out_set("lumped_emulator_fourth.csv", 30, Pairs::exactly);  // 30 periodic of 30
 }
 
 TEST(LumpedEmulator, FifthHeldOutSetWithinTheIssueLimits) {
-  const auto pairs = shipped_pairs("lumped_emulator_fifth.csv");
-  ASSERT_EQ(pairs.size(), 28u);  // 28 periodic of 30
-  check(compare_pairs(pairs), 0.02, 0.05);
+  check_held_out_set("lumped_emulator_fifth.csv", 28, Pairs::exactly);  // 28 periodic of 30
 }
 
 // The sixth set was drawn in session 15 and first met a model in session 16 (the shipped one, as
 // the baseline of that session's candidates): it FAILS, ESV_LV 2.69 % at sample 6 (3 of 28 points
 // above 2 %) and ESV_RV 2.25 % (docs/emulators.md §7, item 25).
 TEST(LumpedEmulator, SixthHeldOutSetWithinTheIssueLimits) {
-  const auto pairs = shipped_pairs("lumped_emulator_sixth.csv");
-  ASSERT_EQ(pairs.size(), 28u);  // 28 periodic of 30
-  check(compare_pairs(pairs), 0.02, 0.05);
+  check_held_out_set("lumped_emulator_sixth.csv", 28, Pairs::exactly);  // 28 periodic of 30
 }
 
 // Drawn in session 16 to check the three-emulator mean of item 25 (d); the shipped model FAILS here
 // on ESV_LV only (2.24 % at sample 5, 1 of 30 points above 2 %).
 TEST(LumpedEmulator, SeventhHeldOutSetWithinTheIssueLimits) {
-  const auto pairs = shipped_pairs("lumped_emulator_seventh.csv");
-  ASSERT_EQ(pairs.size(), 30u);  // 30 periodic of 30
-  check(compare_pairs(pairs), 0.02, 0.05);
+  check_held_out_set("lumped_emulator_seventh.csv", 30, Pairs::exactly);  // 30 periodic of 30
 }
 
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {

@@ -828,17 +828,20 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   progress << "\n";
   if (!spec.initial_weights.empty()) start_from_weights(set, spec.initial_weights);
   if (spec.biomarker_weight > 0.0) attach_sensitivities(spec, set, out_path + ".sensitivity.csv", progress);
+  // learning_rate_decay is of the first fit only: every later stage runs at its constant rate.
+  TrainSpec later_spec = spec;
+  later_spec.learning_rate_decay = 1.0;
   TrainSpec mse_spec = spec;
   mse_spec.relative_floor = 0.0;
   mse_spec.biomarker_weight = 0.0;
   TrainReport report = fit_chambers(mse_spec, set, progress, out_path + ".checkpoint");
+  mse_spec.learning_rate_decay = 1.0;
   if (spec.biomarker_weight > 0.0) {
     TrainSpec biomarker_spec = mse_spec;
     biomarker_spec.biomarker_weight = spec.biomarker_weight;
     biomarker_spec.biomarker_diagonal = spec.biomarker_diagonal;
     biomarker_spec.adam_iterations = spec.biomarker_iterations;
     biomarker_spec.learning_rate = spec.biomarker_learning_rate;
-    biomarker_spec.learning_rate_decay = 1.0;
     progress << "train: biomarker fine-tuning (weight " << format_number(spec.biomarker_weight) << ")\n";
     report = fit_chambers(biomarker_spec, set, progress, out_path + ".checkpoint");
     TrainSpec round_spec = biomarker_spec;
@@ -851,9 +854,8 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     }
   }
   if (spec.relative_floor > 0.0) {
-    TrainSpec relative_spec = spec;
+    TrainSpec relative_spec = later_spec;
     relative_spec.adam_iterations = spec.relative_iterations;
-    relative_spec.learning_rate_decay = 1.0;
     progress << "train: relative fine-tuning (floor " << format_number(spec.relative_floor) << ")\n";
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
   }
@@ -893,9 +895,8 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
     const double T = steps * set.model.dt;
-    TrainSpec round_spec = spec.relative_floor > 0.0 ? spec : mse_spec;
+    TrainSpec round_spec = spec.relative_floor > 0.0 ? later_spec : mse_spec;
     round_spec.adam_iterations = spec.closed_loop_iterations;
-    round_spec.learning_rate_decay = 1.0;
     // The closed-loop test errors before each round (progress only; the model file stores the final ones).
     auto test_errors = [&](const std::string& when) {
       if (test_dataset.empty()) return;
