@@ -446,6 +446,73 @@ TEST(Train, ClosedLoopEarlyStoppingNeedsValidationOutOfTheFit) {
                heartemu::InputError);
 }
 
+// [training] split_seed: the split alone, so that another seed keeps it.
+TEST(Train, SplitSeedKeepsTheSplitOfItsOwnSeed) {
+  auto with_seed = [](const std::string& extra) { return training_set(std::string(kSpec) + extra).split; };
+  const auto own = training::parse_train_spec(kSpec, "toy.toml");
+  ASSERT_EQ(own.split_seed, -1);
+  // seed 3 and no split_seed: the split of 3; seed 4 with split_seed 3: the same split.
+  EXPECT_EQ(training_set(kSpec).split, with_seed("split_seed = 3\n"));
+  std::string other_text(kSpec);
+  other_text.replace(other_text.find("seed = 3"), 8, "seed = 4");
+  EXPECT_EQ(training_set(other_text + "split_seed = 3\n").split, training_set(kSpec).split);
+  // Among seeds 4..11 one puts another sample in the validation split (1 of 4).
+  bool moved = false;
+  for (int seed = 4; seed < 12 && !moved; ++seed) {
+    std::string t(kSpec);
+    t.replace(t.find("seed = 3"), 8, "seed = " + std::to_string(seed));
+    moved = training_set(t).split != training_set(kSpec).split;
+  }
+  EXPECT_TRUE(moved);
+}
+
+// [training] screen_seeds: each seed trained with the validation sample held apart from a short
+// closed-loop fit; the one with the lowest held-apart objective is then trained as the spec says,
+// with the first seed's split, and is the model (the same as training that seed directly).
+TEST(Train, SeedScreenTrainsTheSeedWithTheLowestHeldApartObjective) {
+  const std::string fit = "closed_loop_fit_iterations = 1\nclosed_loop_fit_chambers = [\"LV\"]\nclosed_loop_fit_layers = 1\n"
+                          "closed_loop_fit_validation = true\n";
+  auto spec = training::parse_train_spec(std::string(kSpec) + fit + "screen_seeds = [3, 5]\nscreen_iterations = 1\n", "toy.toml");
+  ASSERT_EQ(spec.screen_seeds, (std::vector<long long>{3, 5}));
+  const auto dir = std::filesystem::temp_directory_path() / ("heartemu_toy_screen_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ostringstream log;
+  const auto m = training::train_emulator(spec, dataset(), (dir / "m.json").string(), "", log);
+  EXPECT_TRUE(std::filesystem::exists(dir / "m.json.screen_3")) << log.str();
+  EXPECT_TRUE(std::filesystem::exists(dir / "m.json.screen_5"));
+  // "3:objective,5:objective"; the chosen seed has the lower one.
+  const std::string ranking = m.training.at("screen");
+  const auto comma = ranking.find(',');
+  ASSERT_NE(comma, std::string::npos) << ranking;
+  const double v3 = std::stod(ranking.substr(2, comma - 2)), v5 = std::stod(ranking.substr(comma + 3));
+  EXPECT_GT(v3, 0.0);
+  EXPECT_GT(v5, 0.0);
+  EXPECT_NE(v3, v5);
+  const std::string chosen = v3 <= v5 ? "3" : "5";
+  EXPECT_EQ(m.training.at("seed"), chosen) << log.str();
+  EXPECT_EQ(m.training.at("split_seed"), "3");
+  EXPECT_NE(log.str().find("seed screen: seed " + chosen + " has the lowest held-apart objective"), std::string::npos) << log.str();
+  // Screened with the validation sample held apart; the model itself fits it as the spec says.
+  EXPECT_EQ(m.training.at("closed_loop_fit_samples"), "train+validation");
+  auto direct = training::parse_train_spec(std::string(kSpec) + fit + "split_seed = 3\n", "toy.toml");
+  direct.seed = std::stoull(chosen);
+  std::ostringstream direct_log;
+  const auto d = training::train_emulator(direct, dataset(), (dir / "d.json").string(), "", direct_log);
+  for (std::size_t c = 0; c < m.chambers.size(); ++c) {
+    for (std::size_t l = 0; l < m.chambers[c].layers.size(); ++l) {
+      EXPECT_EQ(m.chambers[c].layers[l].W, d.chambers[c].layers[l].W) << "chamber " << c << " layer " << l;
+    }
+  }
+  std::filesystem::remove_all(dir);
+  // A screen needs the closed-loop fit and validation samples; screen_iterations >= 1, seeds >= 0.
+  auto no_fit = training::parse_train_spec(std::string(kSpec) + "screen_seeds = [3, 5]\n", "toy.toml");
+  EXPECT_THROW(training::train_emulator(no_fit, dataset(), (dir / "x.json").string(), "", log), heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + fit + "screen_seeds = [3]\nscreen_iterations = 0\n", "toy.toml"),
+               heartemu::InputError);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + fit + "screen_seeds = [3, \"a\"]\n", "toy.toml"),
+               heartemu::InputError);
+}
+
 // [emulator] steady_input (every chamber, unless [chambers.X] steady_input says otherwise) and
 // steady_input_stretch: the networks get one more exogenous input, the quasi-steady RU permissivity
 // (surrogate/steady_permissivity.hpp), between the drive and the known inputs; it is in (0, 1).

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -82,6 +83,15 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   assign_array(e["decays"].as_array(), s.decays, 0.0);
   const auto t = tbl["training"];
   s.seed = t["seed"].value_or<long long>(static_cast<long long>(s.seed));
+  s.split_seed = t["split_seed"].value_or(s.split_seed);
+  assign_array(t["screen_seeds"].as_array(), s.screen_seeds, -1LL);  // -1: not an integer
+  s.screen_iterations = t["screen_iterations"].value_or(s.screen_iterations);
+  if (!s.screen_seeds.empty() && s.screen_iterations < 1) {
+    throw InputError(label + ": [training] screen_iterations must be >= 1");
+  }
+  for (long long v : s.screen_seeds) {
+    if (v < 0) throw InputError(label + ": [training] screen_seeds must be >= 0");
+  }
   s.warmup_beats = t["warmup_beats"].value_or(s.warmup_beats);
   s.adam_iterations = t["adam_iterations"].value_or(s.adam_iterations);
   s.learning_rate = t["learning_rate"].value_or(s.learning_rate);
@@ -485,7 +495,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
   const std::size_t n = samples.size();
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  std::mt19937_64 rng(spec.seed);
+  std::mt19937_64 rng(spec.split_seed >= 0 ? static_cast<unsigned long long>(spec.split_seed) : spec.seed);
   for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[rng() % (i + 1)]);
   const std::size_t n_val = static_cast<std::size_t>(std::lround(spec.validation_fraction * n));
   const std::size_t n_test = static_cast<std::size_t>(std::lround(spec.test_fraction * n));
@@ -811,8 +821,13 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
 
 }  // namespace
 
-surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
-                                        const std::string& test_dataset, std::ostream& progress) {
+namespace {
+
+/// One seed's pipeline (train_emulator without the screen); the sensitivities are read from (or
+/// measured into) sensitivity_path.
+surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
+                                        const std::string& sensitivity_path, const std::string& test_dataset,
+                                        std::ostream& progress) {
   const auto start = std::chrono::steady_clock::now();
   TrainingSet set = build_training_set(spec, dataset_dir);
   int counts[3] = {0, 0, 0};
@@ -827,7 +842,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   }
   progress << "\n";
   if (!spec.initial_weights.empty()) start_from_weights(set, spec.initial_weights);
-  if (spec.biomarker_weight > 0.0) attach_sensitivities(spec, set, out_path + ".sensitivity.csv", progress);
+  if (spec.biomarker_weight > 0.0) attach_sensitivities(spec, set, sensitivity_path, progress);
   // learning_rate_decay is of the first fit only: every later stage runs at its constant rate.
   TrainSpec later_spec = spec;
   later_spec.learning_rate_decay = 1.0;
@@ -860,6 +875,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
   }
   int closed_loop_augmented = 0;
+  double closed_loop_validation_objective = -1.0;  // < 0: the validation samples were fitted too, or none
   if (spec.closed_loop_fit_iterations > 0) {
     ClosedLoopFitOptions o;
     o.iterations = spec.closed_loop_fit_iterations;
@@ -891,6 +907,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
              << out_path << ".before_closed_loop)\n";
     const ClosedLoopFitReport r = closed_loop_fit(set, o, progress);
     report.wall_seconds += r.wall_seconds;
+    if (r.has_validation_objective) closed_loop_validation_objective = r.validation_objective_after;
   }
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
@@ -913,6 +930,9 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   }
   surrogate::EmulatorModel& m = set.model;
   for (const auto& [k, v] : report.final_loss) m.errors["teacher_forced_loss"][k] = v;
+  if (closed_loop_validation_objective >= 0.0 && std::isfinite(closed_loop_validation_objective)) {
+    m.errors["closed_loop_fit"]["validation_objective"] = closed_loop_validation_objective;
+  }
   m.training = {{"spec", spec.spec_text},
                 {"seed", std::to_string(spec.seed)},
                 {"train_samples", std::to_string(counts[0] - augmented)},
@@ -938,6 +958,7 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
     split_text += (split_text.empty() ? "" : ",") + std::to_string(set.sample_index[i]) + ":" + "tvs"[set.split[i]];
   }
   m.training["split"] = split_text;  // index:t(rain)/v(alidation)/s (test)
+  if (spec.split_seed >= 0) m.training["split_seed"] = std::to_string(spec.split_seed);
   surrogate::save_model(out_path, m);  // before the closed-loop checks, which may fail
   // Closed-loop errors: the emulator with the live 0D circulation against the FOM.
   const surrogate::Emulator emulator(m);
@@ -973,6 +994,56 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   }
   m.training["wall_seconds"] =
       format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  surrogate::save_model(out_path, m);
+  return m;
+}
+
+}  // namespace
+
+surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
+                                        const std::string& test_dataset, std::ostream& progress) {
+  const std::string sensitivity_path = out_path + ".sensitivity.csv";
+  if (spec.screen_seeds.empty()) return train_one_seed(spec, dataset_dir, out_path, sensitivity_path, test_dataset, progress);
+  if (spec.closed_loop_fit_iterations <= 0 || spec.validation_fraction <= 0.0) {
+    throw InputError("train: screen_seeds needs the closed-loop fit (closed_loop_fit_iterations > 0) and validation "
+                     "samples (validation_fraction > 0) to hold apart from it");
+  }
+  // The seed screen: the same split for every seed (split_seed, else the spec's seed), the validation
+  // samples held apart from a short closed-loop fit; its objective on them ranks the seeds.
+  TrainSpec screen = spec;
+  screen.screen_seeds.clear();
+  screen.split_seed = spec.split_seed >= 0 ? spec.split_seed : static_cast<long long>(spec.seed);
+  screen.closed_loop_fit_validation = false;
+  screen.closed_loop_fit_early_stopping = false;
+  screen.closed_loop_fit_iterations = spec.screen_iterations;
+  std::string ranking;
+  long long best_seed = -1;
+  double best = 0.0;
+  for (long long seed : spec.screen_seeds) {
+    screen.seed = static_cast<unsigned long long>(seed);
+    const std::string path = out_path + ".screen_" + std::to_string(seed);
+    progress << "train: seed screen: seed " << seed << " (" << screen.screen_iterations
+             << " closed-loop iterations, validation held apart; model " << path << ")\n" << std::flush;
+    const auto m = train_one_seed(screen, dataset_dir, path, sensitivity_path, "", progress);
+    // No objective: a validation sample without an emulator limit cycle (or none with a FOM one).
+    const auto cl = m.errors.find("closed_loop_fit");
+    const bool has = cl != m.errors.end() && cl->second.count("validation_objective");
+    const double v = has ? cl->second.at("validation_objective") : std::numeric_limits<double>::infinity();
+    progress << "train: seed screen: seed " << seed << ": held-apart validation objective "
+             << (has ? format_number(v) : std::string("none (a validation sample without an emulator limit cycle)")) << "\n";
+    ranking += (ranking.empty() ? "" : ",") + std::to_string(seed) + ":" + (has ? format_number(v) : std::string("none"));
+    if (has && (best_seed < 0 || v < best)) best_seed = seed, best = v;
+  }
+  if (best_seed < 0) throw SolverError("train: seed screen: no seed has a held-apart validation objective (" + ranking + ")");
+  progress << "train: seed screen: seed " << best_seed << " has the lowest held-apart objective (" << ranking
+           << "); training it as the spec says\n";
+  TrainSpec chosen = spec;
+  chosen.screen_seeds.clear();
+  chosen.seed = static_cast<unsigned long long>(best_seed);
+  chosen.split_seed = screen.split_seed;
+  auto m = train_one_seed(chosen, dataset_dir, out_path, sensitivity_path, test_dataset, progress);
+  m.training["screen"] = ranking;  // seed:held-apart validation objective, in the order screened
+  m.training["screen_iterations"] = std::to_string(spec.screen_iterations);
   surrogate::save_model(out_path, m);
   return m;
 }

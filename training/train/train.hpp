@@ -59,7 +59,16 @@ struct TrainSpec {
   /// ChamberNet::log_drive).
   std::string drive_form = "capped";
   std::map<std::string, ChamberTrainSpec> chambers;  ///< LV RV LA RA
-  unsigned long long seed = 1;
+  unsigned long long seed = 1;  ///< of the network initialization and (without split_seed) the split
+  /// [training] split_seed: of the train/validation/test split alone, so that runs with other seeds
+  /// share one split (< 0 = the seed's).
+  long long split_seed = -1;
+  /// [training] screen_seeds, screen_iterations: the seed screen (docs/emulators.md §2). Each seed is
+  /// trained with the validation samples held apart from the closed-loop fit, which stops after
+  /// screen_iterations; the seed whose held-apart validation objective is lowest is then trained as the
+  /// spec says (the split of split_seed, or of the spec's seed, for all). Empty = no screen.
+  std::vector<long long> screen_seeds;
+  int screen_iterations = 6;
   int warmup_beats = 1;
   int adam_iterations = 300;
   double learning_rate = 5e-3;
@@ -230,7 +239,8 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
                          const std::string& checkpoint_path, bool sensitivity_chambers_only = false);
 
 /// The whole command: build, fit, closed-loop errors (validation, test split, `test_dataset` if
-/// given), save. Returns the model.
+/// given), save; with TrainSpec::screen_seeds, the seed screen first (each candidate written to
+/// out_path.screen_SEED). Returns the model.
 surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string& dataset_dir,
                                         const std::string& out_path, const std::string& test_dataset,
                                         std::ostream& progress);
