@@ -448,11 +448,11 @@ TEST(Train, ClosedLoopEarlyStoppingNeedsValidationOutOfTheFit) {
 
 // [training] split_seed: the split alone, so that another seed keeps it.
 TEST(Train, SplitSeedKeepsTheSplitOfItsOwnSeed) {
-  auto with_seed = [](const std::string& extra) { return training_set(std::string(kSpec) + extra).split; };
+  auto split_with = [](const std::string& extra) { return training_set(std::string(kSpec) + extra).split; };
   const auto own = training::parse_train_spec(kSpec, "toy.toml");
   ASSERT_EQ(own.split_seed, -1);
   // seed 3 and no split_seed: the split of 3; seed 4 with split_seed 3: the same split.
-  EXPECT_EQ(training_set(kSpec).split, with_seed("split_seed = 3\n"));
+  EXPECT_EQ(training_set(kSpec).split, split_with("split_seed = 3\n"));
   std::string other_text(kSpec);
   other_text.replace(other_text.find("seed = 3"), 8, "seed = 4");
   EXPECT_EQ(training_set(other_text + "split_seed = 3\n").split, training_set(kSpec).split);
@@ -464,6 +464,7 @@ TEST(Train, SplitSeedKeepsTheSplitOfItsOwnSeed) {
     moved = training_set(t).split != training_set(kSpec).split;
   }
   EXPECT_TRUE(moved);
+  EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "split_seed = -2\n", "toy.toml"), heartemu::InputError);
 }
 
 // [training] screen_seeds: each seed trained with the validation sample held apart from a short

@@ -83,7 +83,10 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
   assign_array(e["decays"].as_array(), s.decays, 0.0);
   const auto t = tbl["training"];
   s.seed = t["seed"].value_or<long long>(static_cast<long long>(s.seed));
-  s.split_seed = t["split_seed"].value_or(s.split_seed);
+  if (t["split_seed"]) {
+    s.split_seed = t["split_seed"].value_or(-1LL);
+    if (s.split_seed < 0) throw InputError(label + ": [training] split_seed must be an integer >= 0");
+  }
   assign_array(t["screen_seeds"].as_array(), s.screen_seeds, -1LL);  // -1: not an integer
   s.screen_iterations = t["screen_iterations"].value_or(s.screen_iterations);
   if (!s.screen_seeds.empty() && s.screen_iterations < 1) {
