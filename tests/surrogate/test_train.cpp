@@ -453,16 +453,14 @@ TEST(Train, SplitSeedKeepsTheSplitOfItsOwnSeed) {
   ASSERT_EQ(own.split_seed, -1);
   // seed 3 and no split_seed: the split of 3; seed 4 with split_seed 3: the same split.
   EXPECT_EQ(training_set(kSpec).split, split_with("split_seed = 3\n"));
-  std::string other_text(kSpec);
-  other_text.replace(other_text.find("seed = 3"), 8, "seed = 4");
-  EXPECT_EQ(training_set(other_text + "split_seed = 3\n").split, training_set(kSpec).split);
+  auto spec_with_seed = [](int seed) {
+    std::string t(kSpec);
+    return t.replace(t.find("seed = 3"), 8, "seed = " + std::to_string(seed));
+  };
+  EXPECT_EQ(training_set(spec_with_seed(4) + "split_seed = 3\n").split, training_set(kSpec).split);
   // Among seeds 4..11 one puts another sample in the validation split (1 of 4).
   bool moved = false;
-  for (int seed = 4; seed < 12 && !moved; ++seed) {
-    std::string t(kSpec);
-    t.replace(t.find("seed = 3"), 8, "seed = " + std::to_string(seed));
-    moved = training_set(t).split != training_set(kSpec).split;
-  }
+  for (int seed = 4; seed < 12 && !moved; ++seed) moved = training_set(spec_with_seed(seed)).split != training_set(kSpec).split;
   EXPECT_TRUE(moved);
   EXPECT_THROW(training::parse_train_spec(std::string(kSpec) + "split_seed = -2\n", "toy.toml"), heartemu::InputError);
 }

@@ -238,10 +238,7 @@ class ClosedLoopFit {
     report.objective_after = phi;
     report.train_after = max_errors(train_, states_);
     report.validation_after = max_errors(validation_, states_);
-    if (!validation_.empty()) {
-      report.has_validation_objective = true;
-      report.validation_objective_after = validation_objective(states_);
-    }
+    if (!validation_.empty()) report.validation_objective_after = validation_objective(states_);
     report.train_mean_after = mean_errors(train_, states_);
     progress_ << "train: closed-loop fit: mean rel. training";
     for (std::size_t b = 0; b < o_.biomarkers.size(); ++b) {

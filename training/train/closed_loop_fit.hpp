@@ -26,6 +26,7 @@
 
 #include <Eigen/Dense>
 
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -75,10 +76,9 @@ struct ClosedLoopFitReport {
   /// With early_stopping: the validation objective at the start and after each accepted iteration.
   std::vector<double> validation_objectives;
   double objective_before = 0.0, objective_after = 0.0;
-  /// The biomarker objective of the validation samples at the end (held apart: include_validation
-  /// false and at least one validation sample with an emulator limit cycle; TrainSpec::screen_seeds).
-  bool has_validation_objective = false;
-  double validation_objective_after = 0.0;
+  /// The biomarker objective of the validation samples held apart (include_validation false) at the
+  /// end; infinite when one has no emulator limit cycle, NaN without any (TrainSpec::screen_seeds).
+  double validation_objective_after = std::numeric_limits<double>::quiet_NaN();
   /// max |e| per biomarker (options order) over the training / validation samples, before and after.
   std::vector<double> train_before, train_after, validation_before, validation_after;
   /// mean e per biomarker (signed: the systematic offset) over the training samples, before and after.

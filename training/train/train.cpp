@@ -878,7 +878,7 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
   }
   int closed_loop_augmented = 0;
-  double closed_loop_validation_objective = -1.0;  // < 0: the validation samples were fitted too, or none
+  double closed_loop_validation_objective = std::numeric_limits<double>::quiet_NaN();  // ClosedLoopFitReport
   if (spec.closed_loop_fit_iterations > 0) {
     ClosedLoopFitOptions o;
     o.iterations = spec.closed_loop_fit_iterations;
@@ -910,7 +910,7 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
              << out_path << ".before_closed_loop)\n";
     const ClosedLoopFitReport r = closed_loop_fit(set, o, progress);
     report.wall_seconds += r.wall_seconds;
-    if (r.has_validation_objective) closed_loop_validation_objective = r.validation_objective_after;
+    closed_loop_validation_objective = r.validation_objective_after;
   }
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
@@ -933,7 +933,7 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
   }
   surrogate::EmulatorModel& m = set.model;
   for (const auto& [k, v] : report.final_loss) m.errors["teacher_forced_loss"][k] = v;
-  if (closed_loop_validation_objective >= 0.0 && std::isfinite(closed_loop_validation_objective)) {
+  if (std::isfinite(closed_loop_validation_objective)) {
     m.errors["closed_loop_fit"]["validation_objective"] = closed_loop_validation_objective;
   }
   m.training = {{"spec", spec.spec_text},
@@ -1040,6 +1040,8 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
   if (best_seed < 0) throw SolverError("train: seed screen: no seed has a held-apart validation objective (" + ranking + ")");
   progress << "train: seed screen: seed " << best_seed << " has the lowest held-apart objective (" << ranking
            << "); training it as the spec says\n";
+  // The chosen seed's stages before the closed-loop fit repeat its screen run's (same seed and split,
+  // a few minutes): run whole, the model's report and checkpoints are those of one ordinary training.
   TrainSpec chosen = spec;
   chosen.screen_seeds.clear();
   chosen.seed = static_cast<unsigned long long>(best_seed);
