@@ -57,7 +57,8 @@ std::string describe_json(const surrogate::EmulatorModel& m, const std::string& 
     << ",\n  \"chambers\": [";
   for (std::size_t c = 0; c < m.chambers.size(); ++c) {
     const auto& ch = m.chambers[c];
-    o << (c ? ", " : "") << "{\"name\": " << quote_string(ch.name) << ", \"latent\": " << ch.latent << ", \"theta\": [";
+    o << (c ? ", " : "") << "{\"name\": " << quote_string(ch.name) << ", \"latent\": " << ch.latent
+      << (ch.segment_states ? ", \"segment_states\": true" : "") << ", \"theta\": [";
     for (std::size_t k = 0; k < ch.theta.size(); ++k) o << (k ? ", " : "") << quote_string(ch.theta[k]);
     o << "]}";
   }

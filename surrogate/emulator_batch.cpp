@@ -89,15 +89,23 @@ std::vector<QueryResult> Emulator::query_batch(const std::vector<std::vector<std
     for (int l = 0; l < L; ++l) any = any || lanes[l];
     if (!any) break;
     // 1. The latent states of every lane, one chamber network at a time.
+    // (With ChamberNet::segment_states one pass per wall segment; a lane with fewer segments sits
+    // the extra passes out.)
     for (std::size_t c = 0; c < nc; ++c) {
       const ChamberNet& net = model_.chambers[c];
+      std::size_t passes = 0;
       for (int l = 0; l < L; ++l) {
-        if (lanes[l]) lanes[l]->network_input(c, &U[l], L);
+        if (lanes[l]) passes = std::max(passes, lanes[l]->instances(c));
       }
-      networks[c].evaluate(U.data(), DZ.data());
-      gated_update_factors_lanes(net, DZ.data(), model_.dt, A.data(), F.data());
-      for (int l = 0; l < L; ++l) {
-        if (lanes[l]) lanes[l]->apply_latent_update(c, &A[l], &F[l], L);
+      for (std::size_t k = 0; k < passes; ++k) {
+        for (int l = 0; l < L; ++l) {
+          if (lanes[l] && k < lanes[l]->instances(c)) lanes[l]->network_input(c, k, &U[l], L);
+        }
+        networks[c].evaluate(U.data(), DZ.data());
+        gated_update_factors_lanes(net, DZ.data(), model_.dt, A.data(), F.data());
+        for (int l = 0; l < L; ++l) {
+          if (lanes[l] && k < lanes[l]->instances(c)) lanes[l]->apply_latent_update(c, k, &A[l], &F[l], L);
+        }
       }
     }
     // 2. The circulation steps.

@@ -107,6 +107,7 @@ std::string model_json(const EmulatorModel& m) {
     o << ",\n      \"drive_scale\": " << num(ch.drive_scale) << ", \"permissivity_scale\": " << num(ch.permissivity_scale)
       << ",\n      \"latent\": " << ch.latent << (ch.steady_input ? ", \"steady_input\": true" : "")
       << (ch.steady_reference ? ", \"steady_reference\": true" : "") << (ch.log_drive ? ", \"log_drive\": true" : "")
+      << (ch.segment_states ? ", \"segment_states\": true" : "")
       << ", \"harmonics\": " << ch.harmonics << ", \"time_scale\": " << num(ch.time_scale) << ",\n      \"layers\": [";
     for (std::size_t l = 0; l < ch.layers.size(); ++l) {
       const auto& L = ch.layers[l];
@@ -183,6 +184,7 @@ EmulatorModel parse_model(const std::string& text_in, const std::string& label) 
     c.steady_input = cv.has("steady_input") && cv.at("steady_input").boolean;
     c.steady_reference = cv.has("steady_reference") && cv.at("steady_reference").boolean;
     c.log_drive = cv.has("log_drive") && cv.at("log_drive").boolean;
+    c.segment_states = cv.has("segment_states") && cv.at("segment_states").boolean;
     c.harmonics = static_cast<int>(number(cv, "harmonics", where));
     c.time_scale = number(cv, "time_scale", where);
     int cols = c.input_size();

@@ -97,6 +97,12 @@ struct ChamberNet {
   /// near saturation, visible without squeezing the steep range d ≈ 0.5–1); false: min(d/d_s, 1.5)
   /// (models written before it: absent in the file).
   bool log_drive = false;
+  /// true: one latent state z_i (latent entries) per wall segment i, each advanced by N from its own
+  /// segment's drive d_i = c_i/K_d(SL) (c_i = [Ca2+]_i(t − t_i)) with the same weights, and P̄ =
+  /// mean_i z_{i,0}: the FOM's own structure (every segment's RU see only their own calcium and the
+  /// shared stretch), so the activation spread needs no learning through θ. false: one z driven by
+  /// the mean calcium c̄ (models written before it: absent in the file).
+  bool segment_states = false;
   double permissivity_scale = 1.0;       ///< largest P̄ of the training set [-] (diagnostic)
   double time_scale = 0.05;              ///< τ [s]
   std::vector<DenseLayer> layers;        ///< hidden (tanh) ..., output (linear, 2·latent rows: o_a, o_k)

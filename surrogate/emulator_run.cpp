@@ -55,11 +55,15 @@ void Emulator::run(QueryLane& lane) const {
   }
   while (!lane.done()) {
     for (std::size_t c = 0; c < dz.size(); ++c) {
-      if (lane.uses_network(c)) {
-        lane.network_input(c, u[c].data());
-        rates_[c]->evaluate(u[c].data(), dz[c].data());
+      if (!lane.uses_network(c)) {
+        lane.apply_network_output(c, 0, dz[c].data());
+        continue;
       }
-      lane.apply_network_output(c, dz[c].data());
+      for (std::size_t k = 0; k < lane.instances(c); ++k) {
+        lane.network_input(c, k, u[c].data());
+        rates_[c]->evaluate(u[c].data(), dz[c].data());
+        lane.apply_network_output(c, k, dz[c].data());
+      }
     }
     lane.circulation_step();
     lane.finish_step();

@@ -64,6 +64,15 @@ void known_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double
 /// Fills u[latent ..] (d, P_ss when net.steady_input, then the known inputs x) at time t and fibre
 /// stretch λ.
 void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, double* u);
+/// How many latent states z_i chamber `net` carries in query q: one per wall segment with
+/// ChamberNet::segment_states, else one.
+inline std::size_t latent_instances(const ChamberNet& net, const ChamberQuery& q) {
+  return net.segment_states ? q.segment_times.size() : 1;
+}
+/// u[latent ..] of wall segment i of a ChamberNet::segment_states chamber: the drive of that segment
+/// alone, c_i/K_d(SL0 λ) (and P_ss of it when steady_input), then the known inputs x; chamber_inputs
+/// with c_i for c̄.
+void segment_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, std::size_t i, double* u);
 /// The gated update of z (latent entries) over dt from the network output out (2·latent entries)
 /// (simd_math.cpp).
 void gated_update(const ChamberNet& net, const double* out, double dt, double* z);
@@ -73,6 +82,12 @@ void dense_layer(int rows, int cols, const double* W, const double* b, const dou
 void tanh_in_place(double* x, int n);
 /// P̄ = z_0.
 inline double permissivity_readout(const double* z) { return z[0]; }
+/// P̄ = mean_i z_{i,0} over `instances` latent states of `latent` entries each (segment_states).
+inline double permissivity_readout(const double* z, std::size_t instances, int latent) {
+  double P = 0.0;
+  for (std::size_t i = 0; i < instances; ++i) P += z[i * static_cast<std::size_t>(latent)];
+  return P / static_cast<double>(instances);
+}
 /// Cavity pressure [mmHg] at volume V [mL] with active tension T_a [kPa].
 inline double wall_pressure(const ChamberWall& w, double V, double T_a) {
   const double lambda = lumped::fibre_stretch(V, w.geometry);

@@ -42,6 +42,7 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
   calcium_.resize(nc);
   segment_calcium_.resize(nc);
   z_.resize(nc);
+  instances_.assign(nc, 1);
   prescribed_.assign(nc, 0);
   permissivity_.assign(nc, 0.0);
   lambda_.assign(nc, 1.0);
@@ -56,16 +57,18 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
     calcium_[c].resize(steps_);
     const ChamberQuery& q = ec_.queries[c];
     const std::size_t segments = q.segment_times.size();
-    if (net.steady_input) segment_calcium_[c].resize(static_cast<std::size_t>(steps_) * segments);
+    const bool per_segment = net.steady_input || net.segment_states;
+    if (per_segment) segment_calcium_[c].resize(static_cast<std::size_t>(steps_) * segments);
     for (int n = 0; n < steps_; ++n) {
       known_inputs(net, q, n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + net.drive_size()]);
       calcium_[c][n] = mean_calcium(q, n * dt_);
-      if (net.steady_input) segment_calcium(q, n * dt_, &segment_calcium_[c][n * segments]);
+      if (per_segment) segment_calcium(q, n * dt_, &segment_calcium_[c][n * segments]);
     }
-    z_[c].assign(net.latent, 0.0);
+    instances_[c] = latent_instances(net, q);
+    z_[c].assign(instances_[c] * static_cast<std::size_t>(net.latent), 0.0);
     set_permissivity(c, prescribed_[c] ? options_.prescribed_permissivity(
                                              c, 0.0, lumped::fibre_stretch(p.initial.at("V_" + net.name), ec_.walls[c].geometry))
-                                       : permissivity_readout(z_[c].data()));
+                                       : latent_permissivity(c));
   }
   y_ = circulation::initial_state(*network_, p);  // μ at the isometric state of P(z = 0)
   if (!options_.initial_state.empty()) {
@@ -79,7 +82,7 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
     for (auto& zc : z_) {
       for (double& v : zc) v = options_.initial_state[k++];
     }
-    for (std::size_t c = 0; c < nc; ++c) set_permissivity(c, permissivity_readout(z_[c].data()));
+    for (std::size_t c = 0; c < nc; ++c) set_permissivity(c, latent_permissivity(c));
   }
   stepper_ = std::make_unique<circulation::FixedStepper>(*network_, circulation::Integrator::bdf2);
   // 1e-8 relative: two orders below the BDF2 truncation error at 1 ms (the oracle's 0.15 %), and
@@ -116,7 +119,7 @@ std::vector<double> QueryLane::set_full_state(const std::vector<double>& s) {
   for (double& v : y_) delta[k] = s[k] - v, v = s[k], ++k;
   for (std::size_t c = 0; c < z_.size(); ++c) {
     for (double& v : z_[c]) v = std::clamp(s[k++], 0.0, 1.0);
-    if (!prescribed_[c]) set_permissivity(c, permissivity_readout(z_[c].data()));
+    if (!prescribed_[c]) set_permissivity(c, latent_permissivity(c));
   }
   loop_stretch_ = false;
   return delta;
@@ -135,18 +138,29 @@ double QueryLane::stretch(std::size_t c) const {
   return loop_stretch_ ? lambda_[c] : lumped::fibre_stretch(y_[v_index_[c]], ec_.walls[c].geometry);
 }
 
-void QueryLane::network_input(std::size_t c, double* u, int stride) const {
+void QueryLane::network_input(std::size_t c, std::size_t k, double* u, int stride) const {
   const ChamberNet& net = model_.chambers[c];
   const int n_in = net.input_size(), m = net.latent;
   const double* row = &table_[c][static_cast<std::size_t>(n_) * n_in];
-  for (int j = 0; j < m; ++j) u[j * stride] = z_[c][j];
+  const double* z = &z_[c][k * static_cast<std::size_t>(m)];
+  for (int j = 0; j < m; ++j) u[j * stride] = z[j];
   const ChamberQuery& q = ec_.queries[c];
   const double lambda = stretch(c);
-  u[m * stride] = calcium_drive(net, q, calcium_[c][n_], lambda);
-  if (net.steady_input) {
-    u[(m + 1) * stride] = steady_input(net, q, &segment_calcium_[c][static_cast<std::size_t>(n_) * q.segment_times.size()], lambda);
+  const double* segments = net.steady_input || net.segment_states
+                               ? &segment_calcium_[c][static_cast<std::size_t>(n_) * q.segment_times.size()]
+                               : nullptr;
+  if (net.segment_states) {  // segment k's own calcium (segment_inputs)
+    u[m * stride] = calcium_drive(net, q, segments[k], lambda);
+    if (net.steady_input) u[(m + 1) * stride] = (*q.steady)(raw_calcium_drive(q, segments[k], net.steady_reference ? 1.0 : lambda));
+  } else {
+    u[m * stride] = calcium_drive(net, q, calcium_[c][n_], lambda);
+    if (net.steady_input) u[(m + 1) * stride] = steady_input(net, q, segments, lambda);
   }
   for (int j = m + net.drive_size(); j < n_in; ++j) u[j * stride] = row[j];
+}
+
+double QueryLane::latent_permissivity(std::size_t c) const {
+  return permissivity_readout(z_[c].data(), instances_[c], model_.chambers[c].latent);
 }
 
 void QueryLane::set_permissivity(std::size_t c, double P) {
@@ -155,19 +169,21 @@ void QueryLane::set_permissivity(std::size_t c, double P) {
   if (loop_) loop_->set_permissivity(c, P);
 }
 
-void QueryLane::apply_network_output(std::size_t c, const double* dz) {
+void QueryLane::apply_network_output(std::size_t c, std::size_t k, const double* dz) {
   if (prescribed_[c]) {  // the oracle leaves z = 0
-    set_permissivity(c, options_.prescribed_permissivity(c, step_time() + dt_, stretch(c)));
+    if (k == 0) set_permissivity(c, options_.prescribed_permissivity(c, step_time() + dt_, stretch(c)));
     return;
   }
-  gated_update(model_.chambers[c], dz, dt_, z_[c].data());
-  set_permissivity(c, permissivity_readout(z_[c].data()));
+  const int m = model_.chambers[c].latent;
+  gated_update(model_.chambers[c], dz, dt_, &z_[c][k * static_cast<std::size_t>(m)]);
+  if (k + 1 == instances_[c]) set_permissivity(c, latent_permissivity(c));
 }
 
-void QueryLane::apply_latent_update(std::size_t c, const double* A, const double* F, int stride) {
-  double* z = z_[c].data();
-  for (std::size_t i = 0; i < z_[c].size(); ++i) z[i] += F[i * stride] * (A[i * stride] - z[i]);
-  set_permissivity(c, permissivity_readout(z));
+void QueryLane::apply_latent_update(std::size_t c, std::size_t k, const double* A, const double* F, int stride) {
+  const int m = model_.chambers[c].latent;
+  double* z = &z_[c][k * static_cast<std::size_t>(m)];
+  for (int i = 0; i < m; ++i) z[i] += F[i * stride] * (A[i * stride] - z[i]);
+  if (k + 1 == instances_[c]) set_permissivity(c, latent_permissivity(c));
 }
 
 void QueryLane::circulation_step() {

@@ -33,15 +33,20 @@ class QueryLane {
 
   /// Whether chamber c's latent state advances by its network (false: the prescribed permissivity).
   bool uses_network(std::size_t c) const { return !prescribed_[c]; }
-  /// Writes the network input u of chamber c at the current step (z, the calcium drive, the known
-  /// inputs) to u[j stride], j < input size.
-  void network_input(std::size_t c, double* u, int stride = 1) const;
-  /// Advances z of chamber c by the network output dz (ignored for a prescribed chamber) and sets
-  /// the permissivity of the coming circulation step.
-  void apply_network_output(std::size_t c, const double* dz);
+  /// How many latent states chamber c carries: one per wall segment with ChamberNet::segment_states,
+  /// else one. Each step, every one k < instances(c) goes through network_input and one of the two
+  /// updates below, in order of k.
+  std::size_t instances(std::size_t c) const { return instances_[c]; }
+  /// Writes the network input u of latent state k of chamber c at the current step (z_k, the calcium
+  /// drive — of segment k with segment_states —, the known inputs) to u[j stride], j < input size.
+  void network_input(std::size_t c, std::size_t k, double* u, int stride = 1) const;
+  /// Advances z_k of chamber c by the network output dz and, after the last k, sets the permissivity
+  /// of the coming circulation step (mean_k z_{k,0}); a prescribed chamber ignores dz and takes its
+  /// prescribed permissivity at k = 0.
+  void apply_network_output(std::size_t c, std::size_t k, const double* dz);
   /// The same with the gate and factor of every latent entry given (gated_update_factors_lanes:
   /// z_i += F[i stride] (A[i stride] − z_i)); not for a prescribed chamber.
-  void apply_latent_update(std::size_t c, const double* A, const double* F, int stride);
+  void apply_latent_update(std::size_t c, std::size_t k, const double* A, const double* F, int stride);
   /// The circulation step (dedicated loop stepper, FixedStepper where it does not apply or fails).
   void circulation_step();
   /// Bookkeeping after the circulation step: magnitudes, the recorded beat, the end of a beat and
@@ -68,6 +73,8 @@ class QueryLane {
   double stretch(std::size_t c) const;
   /// P̄ of chamber c for the coming step, into the chamber model and the loop stepper.
   void set_permissivity(std::size_t c, double P);
+  /// P̄ of chamber c read from its latent states (mean over the instances).
+  double latent_permissivity(std::size_t c) const;
   std::vector<double> full_state() const;
   /// Sets the circulation states and every z from s (full_state's layout; z clamped to [0, 1]) and
   /// the chambers' permissivities; returns the change of the circulation states.
@@ -88,9 +95,11 @@ class QueryLane {
   std::unique_ptr<circulation::Network> network_;
   std::vector<int> v_index_;
   /// Per chamber: the tabulated known inputs (steps × input size), the mean calcium per step, the
-  /// segments' calcium per step (steps × segments, only for ChamberNet::steady_input), z, and
-  /// whether P̄ is prescribed (the oracle) instead of the network's.
+  /// segments' calcium per step (steps × segments, only for ChamberNet::steady_input or
+  /// segment_states), z (instances × latent), and whether P̄ is prescribed (the oracle) instead of
+  /// the network's.
   std::vector<std::vector<double>> table_, calcium_, segment_calcium_, z_;
+  std::vector<std::size_t> instances_;
   std::vector<char> prescribed_;
   std::vector<double> permissivity_, lambda_;
   std::vector<double> y_, y_before_, start_, magnitude_, jump_;

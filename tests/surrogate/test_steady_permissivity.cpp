@@ -90,7 +90,7 @@ TEST(SteadyPermissivity, TrainingAndQueryInputsAgree) {
       EXPECT_EQ(net.input_size(), net.latent + (steady ? 2 : 1) + net.known_size());
       const double lambda = lumped::fibre_stretch(ec.setup.circulation.initial.at("V_" + net.name), ec.walls[c].geometry);
       std::vector<double> a(net.input_size()), b(net.input_size());
-      lane.network_input(c, a.data());
+      lane.network_input(c, 0, a.data());
       chamber_inputs(net, ec.queries[c], 0.0, ec.setup.circulation.T_HB, lambda, b.data());
       for (int j = net.latent; j < net.input_size(); ++j) EXPECT_NEAR(a[j], b[j], 1e-14) << net.name << " entry " << j;
       if (steady) {

@@ -572,3 +572,47 @@ TEST(Train, DriveFormFromTheSpec) {
   EXPECT_THROW(training::parse_train_spec(spec_with("[chambers.RA]", "drive_form = \"tanh\""), "toy.toml"), heartemu::InputError);
   EXPECT_THROW(training::parse_train_spec(spec_with("[emulator]", "drive_form = \"exp\""), "toy.toml"), heartemu::InputError);
 }
+
+// [chambers.X] segment_states (ChamberNet::segment_states): the LV's trajectories hold one row of
+// inputs per wall segment and step, each with that segment's own calcium drive c_i/K_d(SL); the
+// fit's torch rollout (the mean of the segments' P̄) and the Eigen teacher-forced error agree; the
+// model it writes carries the flag and queries.
+TEST(Train, SegmentStatesGiveEverySegmentItsOwnDrive) {
+  std::string text = spec_with("[chambers.LV]", "segment_states = true");
+  auto spec = training::parse_train_spec(text, "toy.toml");
+  auto set = training::build_training_set(spec, dataset());
+  const auto plain = training_set(kSpec);
+  const std::size_t lv = set.model.chamber_index("LV"), rv = set.model.chamber_index("RV");
+  const auto& net = set.model.chambers[lv];
+  ASSERT_TRUE(net.segment_states);
+  const auto& tr = set.chambers[lv];
+  EXPECT_EQ(tr.instances, 4);
+  EXPECT_EQ(set.chambers[rv].instances, 1);
+  EXPECT_EQ(tr.features, plain.chambers[lv].features);
+  const std::size_t n = set.sample_index.size(), F = static_cast<std::size_t>(tr.features);
+  ASSERT_EQ(tr.exogenous.size(), n * tr.steps * 4 * F);
+  EXPECT_EQ(set.chambers[rv].exogenous, plain.chambers[rv].exogenous);
+  const auto ec = surrogate::emulated_case(set.model, set.overrides[1]);
+  const auto& q = ec.queries[lv];
+  ASSERT_EQ(q.segment_times.size(), 4u);
+  double spread = 0.0;
+  for (int k = 0; k < tr.steps; k += 7) {
+    const double t = k * set.model.dt, lambda = set.stretch[lv][1][k];
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double d = surrogate::calcium_drive(net, q, (*q.calcium)(t - q.segment_times[i]), lambda);
+      EXPECT_NEAR(tr.exogenous[((1 * tr.steps + k) * 4 + i) * F], d, 1e-14) << k << " " << i;
+      spread = std::max(spread, std::abs(d - tr.exogenous[((1 * tr.steps + k) * 4) * F]));
+    }
+  }
+  EXPECT_GT(spread, 0.1);  // the segments' drives differ (40 ms of activation spread)
+  std::ostringstream log;
+  const auto report = training::fit_chambers(spec, set, log, "");
+  double sum = 0.0, count = 0.0;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (set.split[s] != 0) continue;
+    for (double e : training::teacher_forced_error(set.model.chambers[lv], tr, s, spec.warmup_beats, set.model.dt)) sum += e * e, ++count;
+  }
+  EXPECT_NEAR(sum / count, report.final_loss.at("LV.train"), 1e-9 * report.final_loss.at("LV.train"));
+  const surrogate::Emulator emulator(set.model);
+  EXPECT_TRUE(std::isfinite(emulator.query(set.overrides[0]).biomarkers.at("ESV_LV")));
+}

@@ -204,6 +204,7 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
       throw InputError(label + ": chambers." + std::string(name.str()) + ".drive_form must be \"capped\" or \"log\" (got \"" +
                        cs.drive_form + "\")");
     }
+    cs.segment_states = (*c)["segment_states"].value_or(false);
     cs.drive_scale = (*c)["drive_scale"].value_or(-1.0);
     if ((*c).contains("drive_scale") && cs.drive_scale < 0) {
       throw InputError(label + ": chambers." + std::string(name.str()) + ".drive_scale must be >= 0");
@@ -238,17 +239,34 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
 
 namespace {
 
+/// Appends to `to` the exogenous network inputs of one step at time t and stretch λ: one row of
+/// features per latent instance (segment_states: per wall segment, each with its own calcium drive).
+void append_step_inputs(std::vector<double>& to, const surrogate::ChamberNet& net, const surrogate::ChamberQuery& q, double t,
+                        double T, double lambda) {
+  std::vector<double> u(net.input_size());
+  const std::size_t instances = surrogate::latent_instances(net, q);
+  for (std::size_t i = 0; i < instances; ++i) {
+    if (net.segment_states) {
+      surrogate::segment_inputs(net, q, t, T, lambda, i, u.data());
+    } else {
+      surrogate::chamber_inputs(net, q, t, T, lambda, u.data());
+    }
+    to.insert(to.end(), u.begin() + net.latent, u.end());
+  }
+}
+
 /// Appends to `tr` the trajectory of chamber c under the stretch history λ (one beat, steps = λ.size()):
 /// the network inputs and, as target, the FOM RU's response to it (ru_response.hpp).
 void append_ru_trajectory(ChamberTrajectories& tr, const surrogate::ChamberNet& net, const surrogate::EmulatedCase& ec,
                           std::size_t c, const std::vector<double>& lambda, double dt, double T) {
+  if (static_cast<int>(surrogate::latent_instances(net, ec.queries[c])) != tr.instances) {
+    throw InputError("train: chamber " + net.name + ": another number of wall segments than the dataset's samples");
+  }
   // Substeps of at most the FOM's 1 ms RU step (ru_response.hpp).
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt / 1e-3 - 1e-9)));
   const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], lambda, dt, 3, substeps);
-  std::vector<double> u(net.input_size());
   for (std::size_t k = 0; k < lambda.size(); ++k) {
-    surrogate::chamber_inputs(net, ec.queries[c], static_cast<double>(k) * dt, T, lambda[k], u.data());
-    tr.exogenous.insert(tr.exogenous.end(), u.begin() + net.latent, u.end());
+    append_step_inputs(tr.exogenous, net, ec.queries[c], static_cast<double>(k) * dt, T, lambda[k]);
     tr.target.push_back(P[k]);
   }
 }
@@ -403,6 +421,7 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     net.log_drive = (it->second.drive_form.empty() ? spec.drive_form : it->second.drive_form) == "log";
     // (0: the training maximum, set with the trajectories below)
     net.drive_scale = it->second.drive_scale >= 0 ? it->second.drive_scale : spec.drive_scale;
+    net.segment_states = it->second.segment_states;
     net.harmonics = spec.harmonics;
     net.time_scale = spec.time_scale;
     m.chambers.push_back(net);
@@ -526,7 +545,11 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     std::vector<std::vector<double>> lambda(n, std::vector<double>(steps)), P(n, std::vector<double>(steps)),
         V(n, std::vector<double>(steps));
     double scale = 0.0, d_max = 0.0;
+    tr.instances = static_cast<int>(surrogate::latent_instances(net, cases.front().queries[c]));
     for (std::size_t s = 0; s < n; ++s) {
+      if (static_cast<int>(surrogate::latent_instances(net, cases[s].queries[c])) != tr.instances) {
+        throw InputError(dataset_dir + ": chamber " + X + " has segment_states and its number of wall segments varies across samples");
+      }
       const ColumnTable& ser = samples[s].series;
       if (!ser.has("t") || !ser.has("V_" + X) || !ser.has("P_" + X)) {
         throw InputError(dataset_dir + ": sample " + std::to_string(set.sample_index[s]) + " has no V_" + X + "/P_" + X +
@@ -538,19 +561,21 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
         lambda[s][k] = lumped::fibre_stretch(V[s][k], cases[s].walls[c].geometry);
         P[s][k] = interpolate(ser.column("t"), ser.column("P_" + X), tk);
         scale = std::max(scale, std::abs(P[s][k]));
-        d_max = std::max(d_max, surrogate::raw_calcium_drive(cases[s].queries[c], surrogate::mean_calcium(cases[s].queries[c], tk),
-                                                             lambda[s][k]));
+        const surrogate::ChamberQuery& q = cases[s].queries[c];
+        if (net.segment_states) {  // the largest segment drive
+          for (double ti : q.segment_times) d_max = std::max(d_max, surrogate::raw_calcium_drive(q, (*q.calcium)(tk - ti), lambda[s][k]));
+        } else {
+          d_max = std::max(d_max, surrogate::raw_calcium_drive(q, surrogate::mean_calcium(q, tk), lambda[s][k]));
+        }
       }
     }
     net.permissivity_scale = scale > 0 ? scale : 1.0;
     if (!(net.drive_scale > 0)) net.drive_scale = d_max > 0 ? d_max : 1.0;
-    tr.exogenous.resize(n * steps * tr.features);
+    tr.exogenous.reserve(n * steps * tr.instances * tr.features);
     tr.target.resize(n * steps);
-    std::vector<double> u(net.input_size());
     for (std::size_t s = 0; s < n; ++s) {
       for (int k = 0; k < steps; ++k) {
-        surrogate::chamber_inputs(net, cases[s].queries[c], k * m.dt, T, lambda[s][k], u.data());
-        std::copy(u.begin() + net.latent, u.end(), tr.exogenous.begin() + (s * steps + k) * tr.features);
+        append_step_inputs(tr.exogenous, net, cases[s].queries[c], k * m.dt, T, lambda[s][k]);
         tr.target[s * steps + k] = P[s][k];
       }
     }
@@ -569,14 +594,18 @@ std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const
                                          int warmup, double dt) {
   const surrogate::ExportedLatentRate rate(net);
   const int m = net.latent, nf = tr.features, steps = tr.steps;
-  std::vector<double> z(m, 0.0), u(m + nf), out(2 * m), delta(steps, 0.0);
+  const std::size_t I = static_cast<std::size_t>(tr.instances);
+  std::vector<double> z(I * m, 0.0), u(m + nf), out(2 * m), delta(steps, 0.0);
   for (int w = 0; w <= warmup; ++w) {
     for (int k = 0; k < steps; ++k) {
-      if (w == warmup) delta[k] = surrogate::permissivity_readout(z.data()) - tr.target[s * steps + k];
-      std::copy(z.begin(), z.end(), u.begin());
-      std::copy_n(tr.exogenous.begin() + (s * steps + k) * nf, nf, u.begin() + m);
-      rate.evaluate(u.data(), out.data());
-      surrogate::gated_update(net, out.data(), dt, z.data());
+      if (w == warmup) delta[k] = surrogate::permissivity_readout(z.data(), I, m) - tr.target[s * steps + k];
+      for (std::size_t i = 0; i < I; ++i) {
+        double* zi = z.data() + i * m;
+        std::copy(zi, zi + m, u.begin());
+        std::copy_n(tr.exogenous.begin() + ((s * steps + k) * I + i) * nf, nf, u.begin() + m);
+        rate.evaluate(u.data(), out.data());
+        surrogate::gated_update(net, out.data(), dt, zi);
+      }
     }
   }
   return delta;
@@ -590,7 +619,8 @@ void start_from_weights(TrainingSet& set, const std::string& path) {
   for (auto& net : set.model.chambers) {
     const surrogate::ChamberNet& other = from.chamber(net.name);
     if (other.input_size() != net.input_size() || other.latent != net.latent || other.drive_scale != net.drive_scale ||
-        other.log_drive != net.log_drive || other.steady_input != net.steady_input || other.steady_reference != net.steady_reference || other.layers.empty()) {
+        other.log_drive != net.log_drive || other.steady_input != net.steady_input || other.steady_reference != net.steady_reference ||
+        other.segment_states != net.segment_states || other.layers.empty()) {
       throw InputError("[training] initial_weights = " + path + ": chamber " + net.name +
                        " has other inputs, latent size or drive scale than this spec and dataset, or no weights");
     }

@@ -33,6 +33,7 @@ struct ChamberTrainSpec {
   int steady_input = -1;  ///< [chambers.X] steady_input (1/0); −1 = TrainSpec::steady_input
   std::string drive_form;     ///< [chambers.X] drive_form; "" = TrainSpec::drive_form
   double drive_scale = -1.0;  ///< [chambers.X] drive_scale; < 0 = TrainSpec::drive_scale
+  bool segment_states = false;  ///< [chambers.X] segment_states (ChamberNet::segment_states)
 };
 
 struct TrainSpec {
@@ -186,7 +187,10 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label);
 struct ChamberTrajectories {
   int steps = 0;                                 ///< per beat
   int features = 0;                              ///< exogenous inputs (input_size - latent)
-  std::vector<double> exogenous;                 ///< [sample][step][feature]
+  /// Latent states per trajectory: the wall segments with ChamberNet::segment_states (the same for
+  /// every sample), else 1; the target is the mean of their permissivities.
+  int instances = 1;
+  std::vector<double> exogenous;                 ///< [sample][step][instance][feature]
   std::vector<double> target;                    ///< [sample][step] P̄ [-]
   /// g of permissivity_sensitivity.hpp, [sample][biomarker][window]; samples past its end and rows of
   /// zeros have no biomarker term. Empty: none for this chamber.

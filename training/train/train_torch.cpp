@@ -96,6 +96,13 @@ Tensor rollout(const Net& n, const Tensor& ext, int warmup, double dt, double ta
   return torch::stack(zs).select(2, 0);
 }
 
+/// P̄ [steps, batch] of a batch: the mean over each sample's latent instances (segment_states).
+Tensor permissivity(const Net& n, const Tensor& ext, int64_t instances, int warmup, double dt, double tau) {
+  const Tensor P = rollout(n, ext, warmup, dt, tau);
+  if (instances == 1) return P;
+  return P.view({P.size(0), P.size(1) / instances, instances}).mean(2);
+}
+
 void export_net(const Net& n, surrogate::ChamberNet& net) {
   net.layers.clear();
   for (std::size_t l = 0; l < n.W.size(); ++l) {
@@ -115,7 +122,8 @@ void export_net(const Net& n, surrogate::ChamberNet& net) {
 /// the window-mean matrix A [windows, steps], the offsets O [batch, biomarkers] and the number of
 /// samples that have them.
 struct Batch {
-  Tensor ext, target, G, A, O;
+  Tensor ext, target, G, A, O;  ///< ext [steps, batch · instances, features]
+  int64_t instances = 1;        ///< latent states per sample (ChamberTrajectories::instances)
   double with_sensitivity = 0.0;
   bool defined() const { return ext.defined(); }
 };
@@ -128,10 +136,15 @@ Batch gather(const ChamberTrajectories& tr, const std::vector<int>& split, int w
   }
   if (idx.empty()) return b;
   const int64_t n = static_cast<int64_t>(split.size());
-  const Tensor all_ext = torch::from_blob(const_cast<double*>(tr.exogenous.data()), {n, tr.steps, tr.features}, kF64);
+  b.instances = tr.instances;
+  const Tensor all_ext =
+      torch::from_blob(const_cast<double*>(tr.exogenous.data()), {n, tr.steps, b.instances, tr.features}, kF64);
   const Tensor all_t = torch::from_blob(const_cast<double*>(tr.target.data()), {n, tr.steps}, kF64);
   const Tensor sel = torch::tensor(idx, torch::kLong);
-  b.ext = all_ext.index_select(0, sel).permute({1, 0, 2}).contiguous();
+  b.ext = all_ext.index_select(0, sel)
+              .permute({1, 0, 2, 3})
+              .reshape({tr.steps, static_cast<int64_t>(idx.size()) * b.instances, tr.features})
+              .contiguous();
   b.target = all_t.index_select(0, sel).t().contiguous();
   if (tr.sensitivity.empty()) return b;
   const int64_t nb = tr.sensitivity_biomarkers, J = tr.sensitivity_windows;
@@ -198,7 +211,7 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     // biomarker term (TrainSpec::biomarker_weight): the closed-loop relative biomarker errors the P̄
     // error predicts through the sensitivities, r = O + G · (A δ) (O: TrainSpec::biomarker_rounds).
     auto loss_of = [&](const Net& nn, const Batch& b) {
-      const Tensor d = rollout(nn, b.ext, spec.warmup_beats, dt, tau) - b.target;
+      const Tensor d = permissivity(nn, b.ext, b.instances, spec.warmup_beats, dt, tau) - b.target;
       Tensor loss = spec.relative_floor <= 0.0
                         ? torch::mean(torch::square(d))
                         : torch::mean(torch::square(d / (b.target.abs() + spec.relative_floor))) *
@@ -299,7 +312,8 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     if (spec.biomarker_weight > 0.0 && train.G.defined()) {  // the loss holds the biomarker term: P̄ alone
       torch::NoGradGuard g;
       const Batch& b = has_val ? validation : train;
-      rms = std::sqrt(torch::mean(torch::square(rollout(best, b.ext, spec.warmup_beats, dt, tau) - b.target)).item<double>());
+      rms = std::sqrt(torch::mean(torch::square(permissivity(best, b.ext, b.instances, spec.warmup_beats, dt, tau) - b.target))
+                          .item<double>());
     }
     progress << "train " << net.name << ": done, loss " << format_number(train_loss) << " validation "
              << format_number(best_val) << " (validation RMS of P̄ " << format_number(rms) << "; largest training P "
