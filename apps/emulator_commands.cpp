@@ -175,7 +175,7 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
     std::string csv = "sample";
     for (const auto& k : keys) csv += "," + k;
     for (const auto& n : names) csv += "," + n;
-    csv += ",beats,converged\n";
+    csv += ",beats,converged,unstable_cycle\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       csv += labels[i];
       for (const auto& c : rows[i]) csv += "," + c;
@@ -183,7 +183,8 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
         const auto it = results[i].biomarkers.find(n);
         csv += "," + (it == results[i].biomarkers.end() ? std::string() : format_number_exact(it->second));
       }
-      csv += "," + std::to_string(results[i].beats) + "," + (results[i].converged ? "1" : "0") + "\n";
+      csv += "," + std::to_string(results[i].beats) + "," + (results[i].converged ? "1" : "0") + "," +
+             (results[i].unstable_cycle ? "1" : "0") + "\n";
       if (!errors[i].empty()) err << "heartemu: sample " << labels[i] << " failed: " << errors[i] << "\n";
     }
     make_directories(dir);

@@ -45,6 +45,8 @@ RunOutput query_run_output(const Emulator& emulator, const QueryResult& r, const
                            {"cycle_change", r.cycle_changes.empty() ? 0.0 : r.cycle_changes.back()},
                            {"cycle_extrapolations", static_cast<double>(r.extrapolations)},
                            {"cycle_extrapolations_undone", static_cast<double>(r.undone_extrapolations)},
+                           {"unstable_cycle", r.unstable_cycle ? 1.0 : 0.0},
+                           {"cycle_multiplier", r.cycle_multiplier},
                            {"wall_seconds", r.wall_seconds},
                            {"seconds_per_beat", r.seconds_per_beat},
                            {"dt", m.dt}};
@@ -60,7 +62,7 @@ RunOutput query_run_output(const Emulator& emulator, const QueryResult& r, const
                    {"training dataset", (m.dataset.count("design_name") ? m.dataset.at("design_name") : "?") + " (design sha256 " +
                                             (m.dataset.count("design_sha256") ? m.dataset.at("design_sha256").substr(0, 12) : "?") + ")"},
                    {"step", format_number(m.dt) + " s (latent: gated exponential update; circulation and crossbridge moments: BDF2)"},
-                   {"beats", std::to_string(r.beats) + (r.converged ? " (limit cycle reached" : " (NOT converged") +
+                   {"beats", std::to_string(r.beats) + (r.converged ? (r.unstable_cycle ? " (unstable limit cycle reached" : " (limit cycle reached") : " (NOT converged") +
                                  (r.extrapolations > 0 ? "; " + std::to_string(r.extrapolations) + " jump(s) to the extrapolated limit cycle" +
                                                              (r.undone_extrapolations > 0 ? ", " + std::to_string(r.undone_extrapolations) + " undone" : "")
                                                        : std::string()) +

@@ -35,7 +35,10 @@ std::unique_ptr<LatentRate> make_latent_rate(const ChamberNet& net, Backend back
 }
 
 Emulator::Emulator(EmulatorModel model, Backend backend) : model_(std::move(model)), backend_(backend) {
-  for (const auto& c : model_.chambers) rates_.push_back(make_latent_rate(c, backend));
+  for (const auto& c : model_.chambers) {
+    rates_.push_back(make_latent_rate(c, backend));
+    segment_rates_.push_back(c.segment_states && backend == Backend::eigen ? std::make_unique<LaneLatentRate>(c) : nullptr);
+  }
   cases_ = std::make_unique<EmulatedCaseBuilder>(model_);
 }
 Emulator::~Emulator() = default;
@@ -48,15 +51,30 @@ QueryResult Emulator::query(const std::vector<std::string>& overrides, const Que
 }
 
 void Emulator::run(QueryLane& lane) const {
+  constexpr int L = LaneLatentRate::kLanes;
   std::vector<std::vector<double>> u(model_.chambers.size()), dz(model_.chambers.size());
+  std::size_t widest = 0;
   for (std::size_t c = 0; c < dz.size(); ++c) {
     u[c].assign(model_.chambers[c].input_size(), 0.0);
     dz[c].assign(2 * model_.chambers[c].latent, 0.0);
+    widest = std::max<std::size_t>(widest, std::max(u[c].size(), dz[c].size()));
   }
+  std::vector<double> U(widest * L, 0.0), DZ(widest * L, 0.0), A(widest * L), F(widest * L);
   while (!lane.done()) {
     for (std::size_t c = 0; c < dz.size(); ++c) {
       if (!lane.uses_network(c)) {
         lane.apply_network_output(c, 0, dz[c].data());
+        continue;
+      }
+      if (segment_rates_[c]) {  // the segments as lanes, eight at a time
+        const std::size_t n = lane.instances(c);
+        for (std::size_t k0 = 0; k0 < n; k0 += L) {
+          const std::size_t k1 = std::min(n, k0 + L);
+          for (std::size_t k = k0; k < k1; ++k) lane.network_input(c, k, &U[k - k0], L);
+          segment_rates_[c]->evaluate(U.data(), DZ.data());
+          gated_update_factors_lanes(model_.chambers[c], DZ.data(), model_.dt, A.data(), F.data());
+          for (std::size_t k = k0; k < k1; ++k) lane.apply_latent_update(c, k, &A[k - k0], &F[k - k0], L);
+        }
         continue;
       }
       for (std::size_t k = 0; k < lane.instances(c); ++k) {

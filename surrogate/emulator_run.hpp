@@ -40,6 +40,11 @@ struct QueryResult {
   int extrapolations = 0;                      ///< jumps to the extrapolated limit cycle (QueryOptions)
   int undone_extrapolations = 0;               ///< of which undone (the next beat changed more than half as much)
   bool converged = false;
+  /// Converged after a jump along an oscillating mode with multiplier r ≤ −1 (fom/circulation/
+  /// limit_cycle_extrapolation.hpp): a periodic orbit that the plain beats would leave for a
+  /// period-2 one (the loop alternates); its biomarkers are those of that period-1 cycle.
+  bool unstable_cycle = false;
+  double cycle_multiplier = 0.0;               ///< r of the last jump kept (0: none)
   double wall_seconds = 0.0;
   double seconds_per_beat = 0.0;               ///< wall time / beats
   double T_HB = 0.0;
@@ -84,6 +89,7 @@ struct QueryOptions {
 
 class QueryLane;
 class EmulatedCaseBuilder;
+class LaneLatentRate;
 
 /// A loaded emulator, ready to answer queries (thread-compatible: one query at a time per object).
 class Emulator {
@@ -112,6 +118,9 @@ class Emulator {
   EmulatorModel model_;
   Backend backend_ = Backend::eigen;
   std::vector<std::unique_ptr<LatentRate>> rates_;
+  /// For a ChamberNet::segment_states chamber (eigen backend): its segments' networks evaluated
+  /// together, up to eight per call, as the lanes of the lockstep batch (null for the others).
+  std::vector<std::unique_ptr<LaneLatentRate>> segment_rates_;
   std::unique_ptr<EmulatedCaseBuilder> cases_;  ///< the base case parsed once (emulator_setup.hpp)
 };
 

@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "core/hemodynamic_biomarkers.hpp"
+#include "core/text_format.hpp"
 #include "fom/circulation/circulation_parameters.hpp"
 #include "fom/lumped/lumped_driver.hpp"
 
@@ -319,6 +320,12 @@ QueryResult QueryLane::result() {
   r_.beats = beat_;
   r_.extrapolations = jumps_.jumps();
   r_.undone_extrapolations = jumps_.undone();
+  r_.cycle_multiplier = jumps_.jumps() > jumps_.undone() ? jumps_.last_ratio() : 0.0;
+  r_.unstable_cycle = r_.converged && r_.cycle_multiplier <= -1.0;
+  if (r_.unstable_cycle) {
+    r_.warnings.push_back("the limit cycle is unstable (beat-map multiplier " + format_number(r_.cycle_multiplier) +
+                          "): found by the jump along its oscillating mode; without it the loop alternates (period 2)");
+  }
   r_.final_state = full_state();
   r_.steps = static_cast<long>(beat_) * steps_;
   r_.rhs_evaluations = stepper_->rhs_evaluations();

@@ -103,7 +103,12 @@ class QueryLane {
   std::vector<char> prescribed_;
   std::vector<double> permissivity_, lambda_;
   std::vector<double> y_, y_before_, start_, magnitude_, jump_;
-  circulation::LimitCycleJumps jumps_;
+  /// With oscillating modes (next to the alternans the slowest multiplier is near −1).
+  circulation::LimitCycleJumps jumps_{[] {
+    circulation::LimitCycleExtrapolationSettings s;
+    s.oscillating = true;
+    return s;
+  }()};
   std::unique_ptr<circulation::FixedStepper> stepper_;
   std::unique_ptr<EmulatorLoopStepper> loop_;
   bool loop_stretch_ = false;  ///< lambda_ holds the stretches of y (the last step was the loop's)

@@ -27,14 +27,14 @@ bool LimitCycleExtrapolation::observe(const std::vector<double>& s, const std::v
   const double r1 = dot(d[1], d[0]) / n0, r2 = dot(d[2], d[1]) / n1;
   const double c1 = dot(d[1], d[0]) / std::sqrt(n0 * n1), c2 = dot(d[2], d[1]) / std::sqrt(n1 * n2);
   const auto& q = settings_;
-  if (!(r2 >= q.min_ratio && r2 <= q.max_ratio && std::abs(r2 - r1) <= q.ratio_agreement && c1 >= q.min_cosine &&
-        c2 >= q.min_cosine)) {
-    return false;
-  }
+  const bool monotone = r2 >= q.min_ratio && r2 <= q.max_ratio && c1 >= q.min_cosine && c2 >= q.min_cosine;
+  const bool oscillating = q.oscillating && r2 <= -q.min_ratio && r2 >= -q.max_oscillating_ratio && c1 <= -q.min_cosine &&
+                           c2 <= -q.min_cosine;
+  if (!((monotone || oscillating) && std::abs(r2 - r1) <= q.ratio_agreement)) return false;
   const double gain = r2 / (1.0 - r2);
   double newest = 0.0;
   for (double v : d[2]) newest = std::max(newest, std::abs(v));
-  if (gain * newest > q.max_jump) return false;
+  if (std::abs(gain) * newest > q.max_jump) return false;
   extrapolated.resize(n);
   for (std::size_t i = 0; i < n; ++i) extrapolated[i] = s[i] + gain * (s[i] - states_[2][i]);
   last_ratio_ = r2;

@@ -26,6 +26,13 @@ struct LimitCycleExtrapolationSettings {
   /// No jump longer than this (scaled max norm): farther from the cycle the beat map is not linear
   /// (near the lumped heart's alternans a jump of 0.12 landed in a period-2 orbit).
   double max_jump = 0.1;
+  /// Also oscillating modes: differences antiparallel (cosine ≤ −min_cosine) with a ratio r in
+  /// [−max_oscillating_ratio, −min_ratio]. Next to a period-doubling (the lumped heart's alternans)
+  /// the slowest mode of the beat map has a multiplier near −1; s* = s_k + r/(1 − r) Δ_k holds for
+  /// it as for a monotone one, and for r < −1 (an unstable cycle, which the plain beats leave for a
+  /// period-2 orbit) it still lands on the period-1 cycle while the beats stay in the linear range.
+  bool oscillating = false;
+  double max_oscillating_ratio = 1.5;
 };
 
 class LimitCycleExtrapolation {
@@ -60,6 +67,8 @@ class LimitCycleJumps {
   /// true: move the state to `target` (and the scheme's history with it).
   bool jump(const std::vector<double>& s, const std::vector<double>& scale, double change, std::vector<double>& target);
   const std::vector<double>& before() const { return before_; }
+  /// The ratio r of the last jump (0 before the first).
+  double last_ratio() const { return extrapolation_.last_ratio(); }
   int jumps() const { return jumps_; }
   int undone() const { return undone_; }
 

@@ -5,6 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/text_format.hpp"
 
 #include "surrogate/emulator_run.hpp"
 
@@ -50,4 +55,41 @@ TEST(CycleExtrapolation, FewerBeatsAndCloserToTheLimitCycleAtColumnE) {
   ASSERT_EQ(batch.size(), 2u);
   EXPECT_EQ(batch[0].beats, jumped.beats);
   EXPECT_LT(largest_relative_difference(batch[0], jumped), 1e-6);
+}
+
+// Next to the alternans the slowest mode of the beat map oscillates: at sample 19 of the fourth held-out
+// set (models/lumped_emulator_fourth.csv; FOM EF_LV 74 %, 114 FOM beats to its limit cycle) the shipped
+// model's multiplier is about −0.995, so 400 plain beats end mid-oscillation, not converged. The jump
+// along that mode (LimitCycleExtrapolationSettings::oscillating) reaches the cycle to the tolerance,
+// a stable one, within the 2 % of the FOM's ESV_LV.
+TEST(CycleExtrapolation, OscillatingModeNextToTheAlternans) {
+  std::ifstream in(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_fourth.csv");
+  std::string header, line;
+  std::getline(in, header);
+  const auto names = split(header, ',');
+  std::vector<std::string> cells;
+  while (std::getline(in, line)) {
+    cells = split(line, ',');
+    if (!cells.empty() && cells[0] == "19") break;
+  }
+  ASSERT_EQ(cells.size(), names.size());
+  std::vector<std::string> overrides;
+  double fom_esv = 0.0;
+  for (std::size_t j = 2; j < names.size(); ++j) {
+    if (names[j].find('.') != std::string::npos) overrides.push_back(names[j] + "=" + cells[j]);
+    if (names[j] == "ESV_LV") fom_esv = std::stod(cells[j]);
+  }
+  const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
+  QueryOptions plain;
+  plain.extrapolate_limit_cycle = false;
+  const QueryResult a = e.query(overrides, plain), b = e.query(overrides);
+  EXPECT_FALSE(a.converged);
+  ASSERT_TRUE(b.converged);
+  EXPECT_LT(b.beats, 200);
+  EXPECT_LT(b.cycle_multiplier, -0.9);  // the oscillating mode
+  EXPECT_GT(b.cycle_multiplier, -1.0);
+  EXPECT_FALSE(b.unstable_cycle);
+  std::printf("fourth set, sample 19: ESV_LV FOM %.3f, plain (%d beats) %.3f, with the jumps (%d beats, r = %.4f) %.3f mL\n", fom_esv,
+              a.beats, a.biomarkers.at("ESV_LV"), b.beats, b.cycle_multiplier, b.biomarkers.at("ESV_LV"));
+  EXPECT_LT(std::abs(b.biomarkers.at("ESV_LV") / fom_esv - 1.0), 0.02);
 }

@@ -34,10 +34,12 @@ TEST(SegmentStates, CoincidentSegmentsEqualOneStateAndASpreadDoesNot) {
   const Emulator one(segmented_model(false)), per_segment(segmented_model(true));
   const std::size_t lv = one.model().chamber_index("LV");
   const int m = one.model().chambers[lv].latent;
-  // All four segments at once: z_i = z of the one-state network at every step.
+  // All four segments at once: z_i = z of the one-state network at every step, up to rounding (the
+  // segments go through the lanes' network evaluation, the one state through the scalar one), so
+  // the two agree to the Newton tolerance (1e-8 relative).
   const QueryResult a = one.query({"lumped.LV_spread=0"}), b = per_segment.query({"lumped.LV_spread=0"});
   EXPECT_EQ(a.beats, b.beats);
-  for (const auto& [name, value] : a.biomarkers) EXPECT_NEAR(b.biomarkers.at(name), value, 1e-9 * (1.0 + std::abs(value))) << name;
+  for (const auto& [name, value] : a.biomarkers) EXPECT_NEAR(b.biomarkers.at(name), value, 1e-7 * (1.0 + std::abs(value))) << name;
   EXPECT_EQ(b.final_state.size(), a.final_state.size() + 3 * static_cast<std::size_t>(m));  // 4 LV states instead of 1
   // A spread of 80 ms: the mean of four responses is not the response to the mean calcium.
   const QueryResult c = one.query({"lumped.LV_spread=0.08"}), d = per_segment.query({"lumped.LV_spread=0.08"});
@@ -50,7 +52,7 @@ TEST(SegmentStates, CoincidentSegmentsEqualOneStateAndASpreadDoesNot) {
   EXPECT_GT(largest, 1e-4 * peak);
   // One segment (lumped.LV_segments = 1): the two are the same model.
   const QueryResult e = one.query({"lumped.LV_segments=1"}), f = per_segment.query({"lumped.LV_segments=1"});
-  for (const auto& [name, value] : e.biomarkers) EXPECT_NEAR(f.biomarkers.at(name), value, 1e-9 * (1.0 + std::abs(value))) << name;
+  for (const auto& [name, value] : e.biomarkers) EXPECT_NEAR(f.biomarkers.at(name), value, 1e-7 * (1.0 + std::abs(value))) << name;
 }
 
 TEST(SegmentStates, FlagRoundTripsAndOldFilesHaveNone) {

@@ -92,3 +92,35 @@ TEST(LimitCycleExtrapolation, NoJumpForAlternansTwoSlowModesOrALongJump) {
     EXPECT_GT(first, 20);
   }
 }
+
+// settings.oscillating: a mode whose multiplier is negative (next to a period-doubling, the lumped
+// heart's alternans). Stable (r = −0.9) or unstable (r = −1.05, which plain beats leave for a
+// period-2 orbit) alike, s* = s_k + r/(1 − r) Δ_k lands on the fixed point once the fast mode has
+// decayed; the ratio it reports is the multiplier.
+TEST(LimitCycleExtrapolation, OscillatingModesStableOrUnstable) {
+  const std::vector<double> scale{10.0, 5.0, 1.0};
+  LimitCycleExtrapolationSettings s;
+  s.oscillating = true;
+  for (double r : {-0.9, -1.05}) {
+    LimitCycleExtrapolation x(s);
+    std::vector<double> out;
+    int k = 0;
+    for (; k < 40; ++k) {
+      if (x.observe(beat(k, r, 1e-3, 0.3, 0.5), scale, out)) break;
+    }
+    ASSERT_LT(k, 40) << r;
+    EXPECT_NEAR(x.last_ratio(), r, 2e-3) << r;
+    const double before = distance_to_fixed_point(beat(k, r, 1e-3, 0.3, 0.5)), after = distance_to_fixed_point(out);
+    std::printf("multiplier %g: jump at beat %d, distance to the fixed point %.3g -> %.3g\n", r, k, before, after);
+    EXPECT_LT(after, 0.05 * before) << r;
+  }
+  // Off by default (the FOM's run_beats), and not beyond max_oscillating_ratio.
+  std::vector<double> out;
+  LimitCycleExtrapolation plain;
+  s.max_oscillating_ratio = 1.02;
+  LimitCycleExtrapolation bounded(s);
+  for (int k = 0; k < 40; ++k) {
+    EXPECT_FALSE(plain.observe(beat(k, -0.9, 1e-3, 0.3, 0.5), scale, out)) << k;
+    EXPECT_FALSE(bounded.observe(beat(k, -1.05, 1e-3, 0.3, 0.5), scale, out)) << k;
+  }
+}
