@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 
 #include "fom/lumped/lumped_driver.hpp"
@@ -28,8 +29,12 @@ double& fom_ms() {
   return ms;
 }
 
+/// The shipped model, or the model file named by HEARTEMU_BENCHMARK_MODEL (a candidate measured the same way).
 const hs::EmulatorModel& model() {
-  static const hs::EmulatorModel m = hs::load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json");
+  static const hs::EmulatorModel m = [] {
+    const char* other = std::getenv("HEARTEMU_BENCHMARK_MODEL");
+    return hs::load_model(other ? std::string(other) : std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json");
+  }();
   return m;
 }
 

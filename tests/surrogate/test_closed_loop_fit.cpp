@@ -26,6 +26,7 @@ std::string source(const std::string& path) { return std::string(HEARTEMU_SOURCE
 training::TrainingSet shipped_set(double validation_fraction = 0.0) {
   auto spec = training::load_train_spec(source("models/lumped_emulator.train.toml"));
   spec.validation_fraction = validation_fraction;
+  spec.augment = 0;  // (the shipped spec's RU augmentation redraws RU keys these samples do not vary)
   training::TrainingSet set = training::build_training_set(spec, source("tests/surrogate/data/lumped_emulator_live0d"));
   const auto shipped = surrogate::load_model(source("models/lumped_emulator.json"));
   for (auto& net : set.model.chambers) net.layers = shipped.chamber(net.name).layers;

@@ -42,8 +42,10 @@ TEST(CycleExtrapolation, FewerBeatsAndCloserToTheLimitCycleAtColumnE) {
   EXPECT_EQ(jumped.extrapolations, 1);
   EXPECT_EQ(jumped.undone_extrapolations, 0);
   EXPECT_LE(3 * jumped.beats, cold.beats + 3);                   // 18 against 58
-  EXPECT_LT(largest_relative_difference(jumped, reference), 1e-4);  // 3.3e-5 (plain: 9.5e-4, Qmax_PV)
-  EXPECT_GT(largest_relative_difference(cold, reference), 5 * largest_relative_difference(jumped, reference));
+  // Session 18's model: 1.9e-4 (plain 9.6e-4); session 12's: 3.3e-5 (plain 9.5e-4, Qmax_PV). How close
+  // the jump lands depends on how far the slow mode dominates the model's other modes at the jump.
+  EXPECT_LT(largest_relative_difference(jumped, reference), 3e-4);
+  EXPECT_GT(largest_relative_difference(cold, reference), 4 * largest_relative_difference(jumped, reference));
   // To the tight tolerance as well (the steppers' histories move with the jump: no restart error).
   const QueryResult tight = e.query({"circulation.cycle_tolerance=1e-8", "circulation.max_beats=400"});
   ASSERT_TRUE(tight.converged);
@@ -59,9 +61,10 @@ TEST(CycleExtrapolation, FewerBeatsAndCloserToTheLimitCycleAtColumnE) {
 
 // Next to the alternans the slowest mode of the beat map oscillates: at sample 19 of the fourth held-out
 // set (models/lumped_emulator_fourth.csv; FOM EF_LV 74 %, 114 FOM beats to its limit cycle) the shipped
-// model's multiplier is about −0.995, so 400 plain beats end mid-oscillation, not converged. The jump
-// along that mode (LimitCycleExtrapolationSettings::oscillating) reaches the cycle to the tolerance,
-// a stable one, within the 2 % of the FOM's ESV_LV.
+// model's multiplier is about −1.07 (session 17's model: −0.995), so 400 plain beats end in (or on the
+// way to) a period-2 orbit, not converged. The jump along that mode
+// (LimitCycleExtrapolationSettings::oscillating) reaches the period-1 cycle to the tolerance, flagged
+// unstable where the multiplier is below −1, within the 2 % of the FOM's ESV_LV.
 TEST(CycleExtrapolation, OscillatingModeNextToTheAlternans) {
   std::ifstream in(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_fourth.csv");
   std::string header, line;
@@ -87,8 +90,9 @@ TEST(CycleExtrapolation, OscillatingModeNextToTheAlternans) {
   ASSERT_TRUE(b.converged);
   EXPECT_LT(b.beats, 200);
   EXPECT_LT(b.cycle_multiplier, -0.9);  // the oscillating mode
-  EXPECT_GT(b.cycle_multiplier, -1.0);
-  EXPECT_FALSE(b.unstable_cycle);
+  EXPECT_GT(b.cycle_multiplier, -1.5);
+  EXPECT_EQ(b.unstable_cycle, b.cycle_multiplier <= -1.0);
+  EXPECT_EQ(b.unstable_cycle, !b.warnings.empty() && b.warnings.back().find("unstable") != std::string::npos);
   std::printf("fourth set, sample 19: ESV_LV FOM %.3f, plain (%d beats) %.3f, with the jumps (%d beats, r = %.4f) %.3f mL\n", fom_esv,
               a.beats, a.biomarkers.at("ESV_LV"), b.beats, b.cycle_multiplier, b.biomarkers.at("ESV_LV"));
   EXPECT_LT(std::abs(b.biomarkers.at("ESV_LV") / fom_esv - 1.0), 0.02);

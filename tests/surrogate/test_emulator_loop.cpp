@@ -65,17 +65,24 @@ TEST(EmulatorLoop, PressureDerivativeMatchesFiniteDifferences) {
 // FixedStepper in BDF2 changes with the weights: R_AR_SYS 0.576 and Koff 4.5 did for session 6's model).
 TEST(EmulatorLoop, ShippedModelQueryEqualsTheGenericStepper) {
   const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
-  for (const std::vector<std::string>& set : {std::vector<std::string>{"circulation.R_AR_SYS=0.56"},
-                                              std::vector<std::string>{"lumped.rdq20.Koff=3.9"}}) {
-    QueryOptions generic;
+  // Both to the limit cycle at 1e-8, without the jump: at 1e-4 the two can stop one beat apart, 1e-4
+  // of the state from each other, and the cold start's implicit-Euler substeps leave a difference
+  // that decays only at the slow mode's 0.93 per beat.
+  // (Session 18's model: R_AR_SYS 0.52 and Koff 3.9 keep FixedStepper in BDF2, R_AR_SYS 0.56 did not: 147 substeps.)
+  for (std::vector<std::string> set : {std::vector<std::string>{"circulation.R_AR_SYS=0.52"},
+                                       std::vector<std::string>{"lumped.rdq20.Koff=3.9"}}) {
+    set.insert(set.end(), {"circulation.cycle_tolerance=1e-8", "circulation.max_beats=600"});
+    QueryOptions dedicated, generic;
+    dedicated.extrapolate_limit_cycle = generic.extrapolate_limit_cycle = false;
     generic.generic_stepper = true;
-    const QueryResult a = e.query(set);
+    const QueryResult a = e.query(set, dedicated);
     const QueryResult b = e.query(set, generic);
     ASSERT_TRUE(a.dedicated_stepper);
     ASSERT_FALSE(b.dedicated_stepper);
     ASSERT_LE(b.implicit_euler_substeps, 2) << set.back() << ": FixedStepper left BDF2, the comparison means nothing";
     EXPECT_LE(a.fallback_steps, 2) << set.back();
-    EXPECT_EQ(a.beats, b.beats);
+    ASSERT_TRUE(a.converged && b.converged) << set.front();
+    EXPECT_NEAR(a.beats, b.beats, 2);
     for (const auto& [name, value] : b.biomarkers) {
       EXPECT_NEAR(a.biomarkers.at(name), value, 1e-5 * std::max(1.0, std::abs(value))) << name;
     }

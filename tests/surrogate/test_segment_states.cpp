@@ -63,8 +63,10 @@ TEST(SegmentStates, FlagRoundTripsAndOldFilesHaveNone) {
   EXPECT_TRUE(back.chambers[back.chamber_index("LV")].segment_states);
   EXPECT_FALSE(back.chambers[back.chamber_index("RV")].segment_states);
   EXPECT_EQ(model_json(back), model_json(m));
-  const EmulatorModel shipped = load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json");
-  for (const auto& c : shipped.chambers) EXPECT_FALSE(c.segment_states) << c.name;
+  // A model without the key (every file written before it; the writer omits it when false) has none.
+  const std::string old = model_json(synthetic::synthetic_model(11));
+  EXPECT_EQ(old.find("segment_states"), std::string::npos);
+  for (const auto& c : parse_model(old, "old").chambers) EXPECT_FALSE(c.segment_states) << c.name;
   std::filesystem::remove(path);
   // The same query from the loaded file.
   const Emulator e(m), f(back);

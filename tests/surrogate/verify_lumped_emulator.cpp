@@ -13,10 +13,10 @@
 //   models/lumped_emulator_fifth.csv   a fifth (lumped_emulator_fifth.toml, seed 7019; 28 of 30 periodic),
 //                                      drawn in session 15 before that session's candidates were trained
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
-// STATUS: the format-2 model (learned RU permissivity, exact crossbridges, fitted with the biomarker
-// term, then the two-layer closed-loop fit) meets the live-0D limits and every limit on the second,
-// third, fourth and fifth held-out sets; on the first it misses ESV_LV at one point (2.075 %; docs/emulators.md §7), so
-// that test fails today, hence the label `slow`.
+// STATUS (session 18's model: segment states in the LV, RU-augmented fit, then the two-layer
+// closed-loop fit): it meets the live-0D limits and every limit on the first, second, third, fourth,
+// fifth and seventh held-out sets; it misses the sixth (sample 23 alternates) and the eighth (ESV_RV
+// 2.29 % at sample 26; docs/emulators.md §7), so those tests fail today, hence the label `slow`.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
 #include <gtest/gtest.h>
@@ -111,17 +111,24 @@ TEST(LumpedEmulator, FifthHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_fifth.csv", 28, Pairs::exactly);  // 28 periodic of 30
 }
 
-// The sixth set was drawn in session 15 and first met a model in session 16 (the shipped one, as
-// the baseline of that session's candidates): it FAILS, ESV_LV 2.69 % at sample 6 (3 of 28 points
-// above 2 %) and ESV_RV 2.25 % (docs/emulators.md §7, item 25).
+// The sixth set was drawn in session 15 and first met a model in session 16. Session 18's model FAILS
+// here: sample 23 (FOM EF_LV 76.5 %) alternates in the emulator (ESV_LV −14.6 %), sample 2 +2.02 %
+// (session 17's: ESV_LV 2.69 % at sample 6 and ESV_RV 2.25 %; docs/emulators.md §7, items 25, 27).
 TEST(LumpedEmulator, SixthHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_sixth.csv", 28, Pairs::exactly);  // 28 periodic of 30
 }
 
-// Drawn in session 16 to check the three-emulator mean of item 25 (d); the shipped model FAILS here
-// on ESV_LV only (2.24 % at sample 5, 1 of 30 points above 2 %).
+// Drawn in session 16 to check the three-emulator mean of item 25 (d); session 18's model passes
+// (ESV_LV 1.34 %; session 17's failed with 2.24 % at sample 5).
 TEST(LumpedEmulator, SeventhHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_seventh.csv", 30, Pairs::exactly);  // 30 periodic of 30
+}
+
+// Drawn in session 16 (seed 7039) and kept from every model until session 18's: it FAILS on ESV_RV
+// only (−2.29 % at sample 26, a_XB at the low end; ESV_LV 0.95 %; session 17's model: ESV_LV 3.85 %,
+// ESV_RV 3.46 %).
+TEST(LumpedEmulator, EighthHeldOutSetWithinTheIssueLimits) {
+  check_held_out_set("lumped_emulator_eighth.csv", 28, Pairs::exactly);  // 28 periodic of 30
 }
 
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {
