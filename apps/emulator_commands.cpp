@@ -136,7 +136,7 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
       }
       if (!o.quiet) {
         print_map(r.biomarkers, out);
-        out << "\n" << r.beats << " beats" << (r.converged ? " (limit cycle)" : " (NOT converged)")
+        out << "\n" << r.beats << " beats" << (r.converged ? (r.unstable_cycle ? " (unstable limit cycle)" : " (limit cycle)") : " (NOT converged)")
             << (r.extrapolations > 0 ? ", " + std::to_string(r.extrapolations) + " extrapolation(s)" : std::string()) << ", "
             << format_number(1e3 * r.seconds_per_beat) << " ms per heartbeat ("
             << format_number(r.T_HB / r.seconds_per_beat) << "x real time; "
