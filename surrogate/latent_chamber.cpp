@@ -34,9 +34,7 @@ void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, doub
 }
 
 void segment_inputs(const ChamberNet& net, const ChamberQuery& q, double t, double T_HB, double lambda, std::size_t i, double* u) {
-  const double c = (*q.calcium)(t - q.segment_times[i]);
-  u[net.latent] = calcium_drive(net, q, c, lambda);
-  if (net.steady_input) u[net.latent + 1] = (*q.steady)(raw_calcium_drive(q, c, net.steady_reference ? 1.0 : lambda));
+  segment_drive_inputs(net, q, (*q.calcium)(t - q.segment_times[i]), lambda, u);
   known_inputs(net, q, t, T_HB, u + net.latent + net.drive_size());
 }
 

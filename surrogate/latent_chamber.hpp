@@ -69,6 +69,13 @@ void chamber_inputs(const ChamberNet& net, const ChamberQuery& q, double t, doub
 inline std::size_t latent_instances(const ChamberNet& net, const ChamberQuery& q) {
   return net.segment_states ? q.segment_times.size() : 1;
 }
+/// The drive entries of one wall segment's latent state (segment_states) from its calcium c [µM] at
+/// fibre stretch λ: u[latent·stride] = the drive input of c/K_d(SL0 λ) and, with steady_input,
+/// u[(latent + 1)·stride] = P_ss of it.
+inline void segment_drive_inputs(const ChamberNet& net, const ChamberQuery& q, double c, double lambda, double* u, int stride = 1) {
+  u[net.latent * stride] = calcium_drive(net, q, c, lambda);
+  if (net.steady_input) u[(net.latent + 1) * stride] = (*q.steady)(raw_calcium_drive(q, c, net.steady_reference ? 1.0 : lambda));
+}
 /// u[latent ..] of wall segment i of a ChamberNet::segment_states chamber: the drive of that segment
 /// alone, c_i/K_d(SL0 λ) (and P_ss of it when steady_input), then the known inputs x; chamber_inputs
 /// with c_i for c̄.

@@ -62,8 +62,15 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
     if (per_segment) segment_calcium_[c].resize(static_cast<std::size_t>(steps_) * segments);
     for (int n = 0; n < steps_; ++n) {
       known_inputs(net, q, n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + net.drive_size()]);
-      calcium_[c][n] = mean_calcium(q, n * dt_);
-      if (per_segment) segment_calcium(q, n * dt_, &segment_calcium_[c][n * segments]);
+      if (!per_segment) {
+        calcium_[c][n] = mean_calcium(q, n * dt_);
+        continue;
+      }
+      double* row = &segment_calcium_[c][n * segments];
+      segment_calcium(q, n * dt_, row);
+      double mean = 0.0;  // mean_calcium from the row (the same sum)
+      for (std::size_t i = 0; i < segments; ++i) mean += row[i];
+      calcium_[c][n] = mean / static_cast<double>(segments);
     }
     instances_[c] = latent_instances(net, q);
     z_[c].assign(instances_[c] * static_cast<std::size_t>(net.latent), 0.0);
@@ -151,8 +158,7 @@ void QueryLane::network_input(std::size_t c, std::size_t k, double* u, int strid
                                ? &segment_calcium_[c][static_cast<std::size_t>(n_) * q.segment_times.size()]
                                : nullptr;
   if (net.segment_states) {  // segment k's own calcium (segment_inputs)
-    u[m * stride] = calcium_drive(net, q, segments[k], lambda);
-    if (net.steady_input) u[(m + 1) * stride] = (*q.steady)(raw_calcium_drive(q, segments[k], net.steady_reference ? 1.0 : lambda));
+    segment_drive_inputs(net, q, segments[k], lambda, u, stride);
   } else {
     u[m * stride] = calcium_drive(net, q, calcium_[c][n_], lambda);
     if (net.steady_input) u[(m + 1) * stride] = steady_input(net, q, segments, lambda);

@@ -240,10 +240,10 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
 namespace {
 
 /// Appends to `to` the exogenous network inputs of one step at time t and stretch λ: one row of
-/// features per latent instance (segment_states: per wall segment, each with its own calcium drive).
-void append_step_inputs(std::vector<double>& to, const surrogate::ChamberNet& net, const surrogate::ChamberQuery& q, double t,
-                        double T, double lambda) {
-  std::vector<double> u(net.input_size());
+/// features per latent instance (segment_states: per wall segment, each with its own calcium drive);
+/// u: scratch of net.input_size() entries.
+void append_step_inputs(std::vector<double>& to, std::vector<double>& u, const surrogate::ChamberNet& net,
+                        const surrogate::ChamberQuery& q, double t, double T, double lambda) {
   const std::size_t instances = surrogate::latent_instances(net, q);
   for (std::size_t i = 0; i < instances; ++i) {
     if (net.segment_states) {
@@ -265,8 +265,9 @@ void append_ru_trajectory(ChamberTrajectories& tr, const surrogate::ChamberNet& 
   // Substeps of at most the FOM's 1 ms RU step (ru_response.hpp).
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt / 1e-3 - 1e-9)));
   const std::vector<double> P = ru_permissivity(ec.walls[c], ec.queries[c], lambda, dt, 3, substeps);
+  std::vector<double> u(net.input_size());
   for (std::size_t k = 0; k < lambda.size(); ++k) {
-    append_step_inputs(tr.exogenous, net, ec.queries[c], static_cast<double>(k) * dt, T, lambda[k]);
+    append_step_inputs(tr.exogenous, u, net, ec.queries[c], static_cast<double>(k) * dt, T, lambda[k]);
     tr.target.push_back(P[k]);
   }
 }
@@ -573,9 +574,10 @@ TrainingSet build_training_set(const TrainSpec& spec, const std::string& dataset
     if (!(net.drive_scale > 0)) net.drive_scale = d_max > 0 ? d_max : 1.0;
     tr.exogenous.reserve(n * steps * tr.instances * tr.features);
     tr.target.resize(n * steps);
+    std::vector<double> u(net.input_size());
     for (std::size_t s = 0; s < n; ++s) {
       for (int k = 0; k < steps; ++k) {
-        append_step_inputs(tr.exogenous, net, cases[s].queries[c], k * m.dt, T, lambda[s][k]);
+        append_step_inputs(tr.exogenous, u, net, cases[s].queries[c], k * m.dt, T, lambda[s][k]);
         tr.target[s * steps + k] = P[s][k];
       }
     }
