@@ -33,6 +33,25 @@ struct LimitCycleExtrapolationSettings {
   /// period-2 orbit) it still lands on the period-1 cycle while the beats stay in the linear range.
   bool oscillating = false;
   double max_oscillating_ratio = 1.5;
+  /// With `oscillating`, two more proposals for the alternans corner, where the plain beats leave an
+  /// unstable period-1 cycle for a period-2 orbit and stay there:
+  /// - a settled period-2 orbit (antiparallel differences, |r + 1| ≤ period_two_ratio) proposes its
+  ///   midpoint s_k − Δ_k/2 however long that jump is: the period-1 cycle lies near it (a
+  ///   period-doubling leaves the period-1 branch in place). From there the beats leave the cycle
+  ///   again, along the unstable mode and the slow monotone one together, which one ratio does not
+  ///   describe; so
+  /// - two modes: the minimal polynomial λ² + c₁λ + c₀ of the last four differences (least squares
+  ///   of Δ_{j+2} + c₁Δ_{j+1} + c₀Δ_j = 0, j = 0, 1; its relative residual ≤ two_mode_residual) gives
+  ///   s* = (c₀ s_{k−2} + c₁ s_{k−1} + s_k) / (1 + c₁ + c₀), exact for a linear beat map with two modes
+  ///   whether they decay or grow (minimal polynomial extrapolation, Sidi, "Vector Extrapolation
+  ///   Methods with Applications", SIAM 2017, ch. 1). Its roots (real, in [−max_oscillating_ratio,
+  ///   max_ratio], or a complex pair of modulus ≤ max_oscillating_ratio) are the two multipliers;
+  ///   last_ratio() then reports the larger one in modulus.
+  double period_two_ratio = 0.02;
+  /// Midpoints per run: deep in the alternans the beats return to the period-2 orbit from any midpoint
+  /// (the cycle's multiplier is far below −1 and the midpoint far from it).
+  int max_period_two_jumps = 2;
+  double two_mode_residual = 0.05;
 };
 
 class LimitCycleExtrapolation {
@@ -48,9 +67,14 @@ class LimitCycleExtrapolation {
   double last_ratio() const { return last_ratio_; }
 
  private:
+  /// One mode (Aitken) from the last four beat starts (or a period-2 midpoint).
+  bool one_mode(const std::vector<double>& scale, std::vector<double>& extrapolated);
+  /// Two modes (minimal polynomial) from the last five beat starts.
+  bool two_modes(const std::vector<double>& scale, std::vector<double>& extrapolated);
   LimitCycleExtrapolationSettings settings_;
-  std::vector<std::vector<double>> states_;  ///< the last four beat starts, oldest first
+  std::vector<std::vector<double>> states_;  ///< the last five beat starts, oldest first
   double last_ratio_ = 0.0;
+  int period_two_jumps_ = 0;
 };
 
 /// The jumps of one run, around a LimitCycleExtrapolation (shared by the FOM's run_beats and the
