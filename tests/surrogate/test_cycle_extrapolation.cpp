@@ -1,7 +1,8 @@
 // The jump to the extrapolated limit cycle in emulator queries (QueryOptions::extrapolate_limit_cycle,
 // circulation::LimitCycleExtrapolation), with the shipped model at column E: a third of the beats,
 // and an answer closer to the limit cycle than the plain run to the same tolerance (measured against
-// a plain run to 1e-8); the lockstep batch does the same.
+// a plain run to 1e-8); the lockstep batch does the same. Next to the alternans: jumps along an
+// oscillating mode, and out of a period-2 orbit onto the unstable period-1 cycle.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +25,26 @@ double largest_relative_difference(const QueryResult& a, const QueryResult& b) {
     worst = std::max(worst, std::abs(a.biomarkers.at(k) - b.biomarkers.at(k)) / std::abs(b.biomarkers.at(k)));
   }
   return worst;
+}
+
+/// The parameter overrides of one sample of models/lumped_emulator_<set>.csv and its FOM ESV_LV.
+std::vector<std::string> held_out_sample(const std::string& set, const std::string& sample, double& fom_esv) {
+  std::ifstream in(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_" + set + ".csv");
+  std::string header, line;
+  std::getline(in, header);
+  const auto names = split(header, ',');
+  std::vector<std::string> cells;
+  while (std::getline(in, line)) {
+    cells = split(line, ',');
+    if (!cells.empty() && cells[0] == sample) break;
+  }
+  EXPECT_EQ(cells.size(), names.size()) << set << " " << sample;
+  std::vector<std::string> overrides;
+  for (std::size_t j = 2; j < names.size() && j < cells.size(); ++j) {
+    if (names[j].find('.') != std::string::npos) overrides.push_back(names[j] + "=" + cells[j]);
+    if (names[j] == "ESV_LV") fom_esv = std::stod(cells[j]);
+  }
+  return overrides;
 }
 
 }  // namespace
@@ -66,22 +87,8 @@ TEST(CycleExtrapolation, FewerBeatsAndCloserToTheLimitCycleAtColumnE) {
 // (LimitCycleExtrapolationSettings::oscillating) reaches the period-1 cycle to the tolerance, flagged
 // unstable where the multiplier is below −1, within the 2 % of the FOM's ESV_LV.
 TEST(CycleExtrapolation, OscillatingModeNextToTheAlternans) {
-  std::ifstream in(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator_fourth.csv");
-  std::string header, line;
-  std::getline(in, header);
-  const auto names = split(header, ',');
-  std::vector<std::string> cells;
-  while (std::getline(in, line)) {
-    cells = split(line, ',');
-    if (!cells.empty() && cells[0] == "19") break;
-  }
-  ASSERT_EQ(cells.size(), names.size());
-  std::vector<std::string> overrides;
   double fom_esv = 0.0;
-  for (std::size_t j = 2; j < names.size(); ++j) {
-    if (names[j].find('.') != std::string::npos) overrides.push_back(names[j] + "=" + cells[j]);
-    if (names[j] == "ESV_LV") fom_esv = std::stod(cells[j]);
-  }
+  const std::vector<std::string> overrides = held_out_sample("fourth", "19", fom_esv);
   const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
   QueryOptions plain;
   plain.extrapolate_limit_cycle = false;
@@ -95,5 +102,24 @@ TEST(CycleExtrapolation, OscillatingModeNextToTheAlternans) {
   EXPECT_EQ(b.unstable_cycle, !b.warnings.empty() && b.warnings.back().find("unstable") != std::string::npos);
   std::printf("fourth set, sample 19: ESV_LV FOM %.3f, plain (%d beats) %.3f, with the jumps (%d beats, r = %.4f) %.3f mL\n", fom_esv,
               a.beats, a.biomarkers.at("ESV_LV"), b.beats, b.cycle_multiplier, b.biomarkers.at("ESV_LV"));
+  EXPECT_LT(std::abs(b.biomarkers.at("ESV_LV") / fom_esv - 1.0), 0.02);
+}
+
+// Deeper in: at sample 23 of the sixth held-out set (FOM EF_LV 76.5 %, periodic after 108 FOM beats)
+// the shipped model's beats settle into a period-2 orbit by beat 4 (scaled change 0.25 per beat, ESV_LV
+// −14.6 % on the last of 400 beats), too far out for any jump of ≤ 0.1. The orbit's midpoint, then
+// two-mode jumps (LimitCycleExtrapolationSettings::period_two_ratio, two_mode_residual) reach the
+// emulator's unstable period-1 cycle, and it lies where the FOM's cycle is.
+TEST(CycleExtrapolation, FromAPeriodTwoOrbitToTheUnstableCycle) {
+  double fom_esv = 0.0;
+  const std::vector<std::string> overrides = held_out_sample("sixth", "23", fom_esv);
+  const Emulator e(load_model(std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json"));
+  const QueryResult b = e.query(overrides);
+  ASSERT_TRUE(b.converged);
+  EXPECT_LT(b.beats, 100);
+  EXPECT_TRUE(b.unstable_cycle);
+  EXPECT_LT(b.cycle_multiplier, -1.0);
+  std::printf("sixth set, sample 23: ESV_LV FOM %.3f, emulator %.3f mL (%d beats, %d jumps, r = %.4f)\n", fom_esv,
+              b.biomarkers.at("ESV_LV"), b.beats, b.extrapolations, b.cycle_multiplier);
   EXPECT_LT(std::abs(b.biomarkers.at("ESV_LV") / fom_esv - 1.0), 0.02);
 }
