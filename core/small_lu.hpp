@@ -61,7 +61,10 @@ inline double apply_newton_update(double* z, const double* delta, std::size_t n)
   for (std::size_t i = 0; i < n; ++i) {
     z[i] += delta[i];
     finite = finite && std::isfinite(z[i]);
-    update = std::fmax(update, std::fabs(delta[i]) / std::fmax(std::fabs(z[i]), 1.0));
+    // (comparisons rather than std::fmax, a libm call without -ffast-math: the same values where
+    // finite, and a non-finite entry returns NaN below)
+    const double magnitude = std::fabs(z[i]), u = std::fabs(delta[i]) / (magnitude > 1.0 ? magnitude : 1.0);
+    update = u > update ? u : update;
   }
   return finite ? update : NAN;
 }

@@ -23,7 +23,46 @@ HEARTEMU_CLONES_WIDE void tanh_in_place(double* x, int n) {
   }
 }
 
+namespace {
+
+/// y = W x + b for R rows (a multiple of the vector width): the accumulators stay in registers (a
+/// runtime row count kept them on the stack, a store-to-load chain per FMA), in two chains (even and
+/// odd columns; one chain is bound by the FMA latency).
+template <int R>
+HEARTEMU_INLINE void dense_fixed_rows(int cols, const double* W, const double* b, const double* x, double* y) {
+  double even[R], odd[R];
+#pragma omp simd
+  for (int i = 0; i < R; ++i) even[i] = b[i], odd[i] = 0.0;
+  int j = 0;
+  for (; j + 2 <= cols; j += 2) {
+    const double x0 = x[j], x1 = x[j + 1];
+    const double* w0 = W + static_cast<std::ptrdiff_t>(j) * R;
+    const double* w1 = w0 + R;
+#pragma omp simd
+    for (int i = 0; i < R; ++i) even[i] += w0[i] * x0, odd[i] += w1[i] * x1;
+  }
+  if (j < cols) {
+    const double xj = x[j];
+    const double* w = W + static_cast<std::ptrdiff_t>(j) * R;
+#pragma omp simd
+    for (int i = 0; i < R; ++i) even[i] += w[i] * xj;
+  }
+#pragma omp simd
+  for (int i = 0; i < R; ++i) y[i] = even[i] + odd[i];
+}
+
+}  // namespace
+
 HEARTEMU_CLONES_WIDE void dense_layer(int rows, int cols, const double* W, const double* b, const double* x, double* y) {
+  // The exported layers' rows are padded to a multiple of 8 (ExportedLatentRate): 8 and 16 for the
+  // shipped networks. 0.81 -> 0.68 ms per beat (benchmark, session 19, both cores busy).
+  switch (rows) {
+    case 8: return dense_fixed_rows<8>(cols, W, b, x, y);
+    case 16: return dense_fixed_rows<16>(cols, W, b, x, y);
+    case 24: return dense_fixed_rows<24>(cols, W, b, x, y);
+    case 32: return dense_fixed_rows<32>(cols, W, b, x, y);
+    default: break;
+  }
 #pragma omp simd
   for (int i = 0; i < rows; ++i) y[i] = b[i];
   for (int j = 0; j < cols; ++j) {
