@@ -112,8 +112,9 @@ TEST(LumpedEmulator, FifthHeldOutSetWithinTheIssueLimits) {
 }
 
 // The sixth set was drawn in session 15 and first met a model in session 16. Session 18's model FAILS
-// here: sample 23 (FOM EF_LV 76.5 %) alternates in the emulator (ESV_LV −14.6 %), sample 2 +2.02 %
-// (session 17's: ESV_LV 2.69 % at sample 6 and ESV_RV 2.25 %; docs/emulators.md §7, items 25, 27).
+// here by sample 2 (ESV_LV +2.02 %); sample 23 (FOM EF_LV 76.5 %), where the emulator alternates,
+// is met since session 19's way out of a period-2 orbit (−14.6 → −0.12 %, an unstable cycle)
+// (session 17's: ESV_LV 2.69 % at sample 6 and ESV_RV 2.25 %; docs/emulators.md §7, items 25, 27, 28).
 TEST(LumpedEmulator, SixthHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_sixth.csv", 28, Pairs::exactly);  // 28 periodic of 30
 }
@@ -129,6 +130,13 @@ TEST(LumpedEmulator, SeventhHeldOutSetWithinTheIssueLimits) {
 // ESV_RV 3.46 %).
 TEST(LumpedEmulator, EighthHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_eighth.csv", 28, Pairs::exactly);  // 28 periodic of 30
+}
+
+// Drawn at the end of session 18 (seed 7043), after that session's model was chosen. It FAILS: ESV_LV
+// +2.19 % at sample 16 and ESV_RV −3.03 % at sample 24 (a_XB 1.35e6, Kd0 0.386: the RV network's
+// upstroke, docs/emulators.md §7 item 28).
+TEST(LumpedEmulator, NinthHeldOutSetWithinTheIssueLimits) {
+  check_held_out_set("lumped_emulator_ninth.csv", 30, Pairs::exactly);  // 30 periodic of 30
 }
 
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {
