@@ -55,14 +55,16 @@ bool LimitCycleExtrapolation::one_mode(const std::vector<double>& scale, std::ve
   const bool monotone = r2 >= q.min_ratio && r2 <= q.max_ratio && c1 >= q.min_cosine && c2 >= q.min_cosine;
   const bool oscillating = q.oscillating && r2 <= -q.min_ratio && r2 >= -q.max_oscillating_ratio && c1 <= -q.min_cosine &&
                            c2 <= -q.min_cosine;
-  if (!((monotone || oscillating) && std::abs(r2 - r1) <= q.ratio_agreement)) return false;
+  // A period-2 orbit: both ratios near −1 (while it settles they drift by more than ratio_agreement).
+  const bool period_two = q.oscillating && c1 <= -q.min_cosine && c2 <= -q.min_cosine &&
+                          std::abs(r1 + 1.0) <= q.period_two_ratio && std::abs(r2 + 1.0) <= q.period_two_ratio &&
+                          period_two_jumps_ < q.max_period_two_jumps;
+  if (!((monotone || oscillating) && std::abs(r2 - r1) <= q.ratio_agreement) && !period_two) return false;
   const double gain = r2 / (1.0 - r2);
   const Vector& s = states_.back();
   const Vector& previous = states_[states_.size() - 2];
   extrapolated.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) extrapolated[i] = s[i] + gain * (s[i] - previous[i]);
-  const bool period_two =
-      oscillating && std::abs(r2 + 1.0) <= q.period_two_ratio && period_two_jumps_ < q.max_period_two_jumps;
   if (scaled_distance(s, extrapolated, scale) > q.max_jump) {
     if (!period_two) return false;
     ++period_two_jumps_;
