@@ -35,8 +35,9 @@ struct LimitCycleExtrapolationSettings {
   double max_oscillating_ratio = 1.5;
   /// With `oscillating`, two more proposals for the alternans corner, where the plain beats leave an
   /// unstable period-1 cycle for a period-2 orbit and stay there:
-  /// - a settled period-2 orbit (antiparallel differences, |r + 1| ≤ period_two_ratio) proposes its
-  ///   midpoint s_k − Δ_k/2 however long that jump is: the period-1 cycle lies near it (a
+  /// - a settled period-2 orbit (antiparallel differences, both ratios within period_two_ratio of −1,
+  ///   however much they still drift) proposes its midpoint s_k − Δ_k/2, also beyond max_jump (at
+  ///   most max_period_two_jumps such long jumps per run): the period-1 cycle lies near it (a
   ///   period-doubling leaves the period-1 branch in place). From there the beats leave the cycle
   ///   again, along the unstable mode and the slow monotone one together, which one ratio does not
   ///   describe; so
@@ -48,8 +49,8 @@ struct LimitCycleExtrapolationSettings {
   ///   max_ratio], or a complex pair of modulus ≤ max_oscillating_ratio) are the two multipliers;
   ///   last_ratio() then reports the larger one in modulus.
   double period_two_ratio = 0.02;
-  /// Midpoints per run: deep in the alternans the beats return to the period-2 orbit from any midpoint
-  /// (the cycle's multiplier is far below −1 and the midpoint far from it).
+  /// Midpoints beyond max_jump per run: deep in the alternans the beats return to the period-2 orbit
+  /// from any midpoint (the cycle's multiplier is far below −1 and the midpoint far from it).
   int max_period_two_jumps = 2;
   double two_mode_residual = 0.05;
 };
