@@ -156,6 +156,26 @@ TEST(Train, FitIsReproducibleAndTheModelQueries) {
   std::filesystem::remove(path);
 }
 
+// [chambers.X] hidden: one chamber's hidden layers wider than the others' ([emulator] hidden); the
+// exported path (rows padded to 8) queries such a model.
+TEST(Train, ChamberHiddenSizeGivesThatChamberItsOwnLayers) {
+  const auto spec = training::parse_train_spec(spec_with("[chambers.RV]", "hidden = 6"), "toy.toml");
+  EXPECT_EQ(spec.chambers.at("RV").hidden, 6);
+  EXPECT_EQ(spec.chambers.at("LV").hidden, 0);
+  auto set = training::build_training_set(spec, dataset());
+  std::ostringstream log;
+  training::fit_chambers(spec, set, log, "");
+  for (const auto& net : set.model.chambers) {
+    EXPECT_EQ(net.layers[0].rows, net.name == "RV" ? 6 : 4) << net.name;
+    EXPECT_EQ(net.layers[1].cols, net.name == "RV" ? 6 : 4) << net.name;
+  }
+  const surrogate::Emulator e(set.model);
+  surrogate::QueryOptions o;
+  o.max_beats = 2;
+  EXPECT_TRUE(std::isfinite(e.query({}, o).biomarkers.at("ESV_RV")));
+  EXPECT_THROW(training::parse_train_spec(spec_with("[chambers.RV]", "hidden = -1"), "toy.toml"), heartemu::InputError);
+}
+
 // The RU response used for augmentation (training/train/ru_response.hpp) is the FOM's: driven by the
 // FOM's own stretch history and parameters it reproduces the FOM's permissivity series P_<X>.
 TEST(Train, RegulatoryUnitResponseReproducesTheFomPermissivity) {

@@ -198,6 +198,8 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
     cs.segments_key = (*c)["segments_key"].value_or(std::string());
     cs.latent = (*c)["latent"].value_or(0);
     if (cs.latent < 0) throw InputError(label + ": chambers." + std::string(name.str()) + ".latent must be >= 1 (or absent)");
+    cs.hidden = (*c)["hidden"].value_or(0);
+    if (cs.hidden < 0) throw InputError(label + ": chambers." + std::string(name.str()) + ".hidden must be >= 1 (or absent)");
     if (const auto steady = (*c)["steady_input"].value<bool>()) cs.steady_input = *steady ? 1 : 0;
     cs.drive_form = (*c)["drive_form"].value_or(std::string());
     if (!cs.drive_form.empty() && cs.drive_form != "capped" && cs.drive_form != "log") {

@@ -30,6 +30,7 @@ struct ChamberTrainSpec {
   std::vector<surrogate::ActivationTerm> spread;
   std::string segments_key;
   int latent = 0;  ///< latent states of this chamber ([chambers.X] latent); 0 = TrainSpec::latent
+  int hidden = 0;  ///< neurons per hidden layer of this chamber ([chambers.X] hidden); 0 = TrainSpec::hidden
   int steady_input = -1;  ///< [chambers.X] steady_input (1/0); −1 = TrainSpec::steady_input
   std::string drive_form;     ///< [chambers.X] drive_form; "" = TrainSpec::drive_form
   double drive_scale = -1.0;  ///< [chambers.X] drive_scale; < 0 = TrainSpec::drive_scale

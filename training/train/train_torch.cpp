@@ -190,7 +190,9 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
   for (std::size_t c = 0; c < nc; ++c) {
     torch::manual_seed(spec.seed * 1000003ULL + c);
     const surrogate::ChamberNet& net = set.model.chambers[c];
-    nets.push_back(net.layers.empty() ? init_net(net.latent, set.chambers[c].features, spec.hidden, spec.hidden_layers)
+    const auto own = spec.chambers.find(net.name);
+    const int hidden = own != spec.chambers.end() && own->second.hidden > 0 ? own->second.hidden : spec.hidden;
+    nets.push_back(net.layers.empty() ? init_net(net.latent, set.chambers[c].features, hidden, spec.hidden_layers)
                                       : import_net(net));
   }
   auto say = [&](const std::string& line) {
