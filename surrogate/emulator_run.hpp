@@ -40,9 +40,9 @@ struct QueryResult {
   int extrapolations = 0;                      ///< jumps to the extrapolated limit cycle (QueryOptions)
   int undone_extrapolations = 0;               ///< of which undone (the next beat changed more than half as much)
   bool converged = false;
-  /// Converged after a jump along an oscillating mode with multiplier r ≤ −1 (fom/circulation/
-  /// limit_cycle_extrapolation.hpp): a periodic orbit that the plain beats would leave for a
-  /// period-2 one (the loop alternates); its biomarkers are those of that period-1 cycle.
+  /// Converged after jumps along an oscillating mode with multiplier |r| ≥ 1 (fom/circulation/
+  /// limit_cycle_extrapolation.hpp; from a period-2 orbit too): a periodic orbit that the plain beats
+  /// would leave for a period-2 one (the loop alternates); its biomarkers are those of that period-1 cycle.
   bool unstable_cycle = false;
   double cycle_multiplier = 0.0;               ///< r of the last jump kept (0: none)
   double wall_seconds = 0.0;

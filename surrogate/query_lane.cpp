@@ -327,10 +327,11 @@ QueryResult QueryLane::result() {
   r_.extrapolations = jumps_.jumps();
   r_.undone_extrapolations = jumps_.undone();
   r_.cycle_multiplier = jumps_.jumps() > jumps_.undone() ? jumps_.last_ratio() : 0.0;
-  r_.unstable_cycle = r_.converged && r_.cycle_multiplier <= -1.0;
+  // (|r| ≥ 1: a real multiplier ≤ −1, or a complex pair of modulus ≥ 1 reported with the sign of its real part)
+  r_.unstable_cycle = r_.converged && std::abs(r_.cycle_multiplier) >= 1.0;
   if (r_.unstable_cycle) {
     r_.warnings.push_back("the limit cycle is unstable (beat-map multiplier " + format_number(r_.cycle_multiplier) +
-                          "): found by the jump along its oscillating mode; without it the loop alternates (period 2)");
+                          "): found by the jumps along its oscillating mode; without them the loop alternates (period 2)");
   }
   r_.final_state = full_state();
   r_.steps = static_cast<long>(beat_) * steps_;
