@@ -39,14 +39,17 @@ bool LimitCycleExtrapolation::observe(const std::vector<double>& s, const std::v
   if (!states_.empty() && states_.back().size() != s.size()) states_.clear();
   states_.push_back(s);
   if (states_.size() > 5) states_.erase(states_.begin());
-  const bool proposed = one_mode(scale, extrapolated) || (settings_.oscillating && two_modes(scale, extrapolated));
+  if (states_.size() < 4) return false;
+  // The scaled differences once for both tests (the newest last).
+  const std::vector<Vector> d = scaled_differences(states_, states_.size() - 1, scale);
+  const bool proposed = one_mode(d, scale, extrapolated) || (settings_.oscillating && two_modes(d, scale, extrapolated));
   if (proposed) states_.clear();
   return proposed;
 }
 
-bool LimitCycleExtrapolation::one_mode(const std::vector<double>& scale, std::vector<double>& extrapolated) {
-  if (states_.size() < 4) return false;
-  const std::vector<Vector> d = scaled_differences(states_, 3, scale);  // d[2] the newest
+bool LimitCycleExtrapolation::one_mode(const std::vector<Vector>& differences, const std::vector<double>& scale,
+                                       std::vector<double>& extrapolated) {
+  const Vector* d = &differences[differences.size() - 3];  // the last three, d[2] the newest
   const double n0 = dot(d[0], d[0]), n1 = dot(d[1], d[1]), n2 = dot(d[2], d[2]);
   if (!(n0 > 0.0 && n1 > 0.0 && n2 > 0.0)) return false;
   const double r1 = dot(d[1], d[0]) / n0, r2 = dot(d[2], d[1]) / n1;
@@ -73,9 +76,9 @@ bool LimitCycleExtrapolation::one_mode(const std::vector<double>& scale, std::ve
   return true;
 }
 
-bool LimitCycleExtrapolation::two_modes(const std::vector<double>& scale, std::vector<double>& extrapolated) {
-  if (states_.size() < 5) return false;
-  const std::vector<Vector> d = scaled_differences(states_, 4, scale);
+bool LimitCycleExtrapolation::two_modes(const std::vector<Vector>& d, const std::vector<double>& scale,
+                                        std::vector<double>& extrapolated) {
+  if (d.size() < 4) return false;
   // Least squares of d_{j+2} + c1 d_{j+1} + c0 d_j = 0 over j = 0, 1 (normal equations in c0, c1).
   double a00 = 0.0, a01 = 0.0, a11 = 0.0, b0 = 0.0, b1 = 0.0, newest = 0.0;
   for (int j = 0; j < 2; ++j) {

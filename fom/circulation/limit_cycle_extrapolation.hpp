@@ -68,10 +68,12 @@ class LimitCycleExtrapolation {
   double last_ratio() const { return last_ratio_; }
 
  private:
-  /// One mode (Aitken) from the last four beat starts (or a period-2 midpoint).
-  bool one_mode(const std::vector<double>& scale, std::vector<double>& extrapolated);
-  /// Two modes (minimal polynomial) from the last five beat starts.
-  bool two_modes(const std::vector<double>& scale, std::vector<double>& extrapolated);
+  /// One mode (Aitken) from the last three scaled differences of the beat starts (or a period-2 midpoint).
+  bool one_mode(const std::vector<std::vector<double>>& differences, const std::vector<double>& scale,
+                std::vector<double>& extrapolated);
+  /// Two modes (minimal polynomial) from four scaled differences (five beat starts).
+  bool two_modes(const std::vector<std::vector<double>>& differences, const std::vector<double>& scale,
+                 std::vector<double>& extrapolated);
   LimitCycleExtrapolationSettings settings_;
   std::vector<std::vector<double>> states_;  ///< the last five beat starts, oldest first
   double last_ratio_ = 0.0;
