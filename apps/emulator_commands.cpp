@@ -105,10 +105,18 @@ void read_points(const std::string& path, std::vector<std::string>& keys, std::v
 
 int emulator_train(const TrainCommandOptions& o, std::ostream& out, std::ostream& err) {
   return guarded(err, [&]() {
-    const training::TrainSpec spec = training::load_train_spec(o.spec);
+    training::TrainSpec spec = training::load_train_spec(o.spec);
+    spec.resume = o.resume;
+    spec.time_limit_seconds = o.time_limit_seconds;
     std::ostringstream quiet;
     std::ostream& progress = o.quiet ? static_cast<std::ostream&>(quiet) : err;
-    const auto m = training::train_emulator(spec, o.data, o.out, o.test, progress);
+    surrogate::EmulatorModel m;
+    try {
+      m = training::train_emulator(spec, o.data, o.out, o.test, progress);
+    } catch (const training::TrainingStopped& e) {
+      err << "heartemu: " << e.what() << "\n";
+      return kExitTrainingStopped;
+    }
     if (!o.quiet) out << "model: " << o.out << " (" << m.chambers.size() << " chambers, " << m.inputs.size() << " inputs)\n";
     return 0;
   });

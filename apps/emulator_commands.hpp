@@ -12,7 +12,11 @@ namespace heartemu::app {
 struct TrainCommandOptions {
   std::string spec, data, out, test;
   bool quiet = false;
+  bool resume = false;              ///< continue from MODEL.resume/ (TrainSpec::resume)
+  double time_limit_seconds = -1.0;  ///< stop resumably after this wall time (TrainSpec::time_limit_seconds)
 };
+/// Exit status of `heartemu train` stopped at its --time-limit (the state is kept: rerun with --resume).
+inline constexpr int kExitTrainingStopped = 5;
 int emulator_train(const TrainCommandOptions& o, std::ostream& out, std::ostream& err);
 
 struct QueryCommandOptions {

@@ -101,6 +101,12 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--out", train_opt.out, "Model file to write (JSON)")->required();
   train_cmd->add_option("--test", train_opt.test, "Held-out dataset: its closed-loop errors go into the model file");
   train_cmd->add_flag("--quiet,-q", train_opt.quiet, "Print no progress");
+  train_cmd->add_flag("--resume", train_opt.resume,
+                      "Continue an interrupted training of the same spec and dataset from MODEL.resume/");
+  train_cmd->add_option("--time-limit", train_opt.time_limit_seconds,
+                        "Wall-clock seconds after which the training stops at its next checkpoint, resumable "
+                        "(exit status 5; then --resume)")
+      ->check(CLI::NonNegativeNumber);
   app::QueryCommandOptions query_opt;
   auto* query_cmd = cli.add_subcommand("query", "Run an emulator (live 0D circulation) and write the output contract");
   query_cmd->add_option("model", query_opt.model, "Model file")->required();

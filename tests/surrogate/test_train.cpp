@@ -636,3 +636,58 @@ TEST(Train, SegmentStatesGiveEverySegmentItsOwnDrive) {
   const surrogate::Emulator emulator(set.model);
   EXPECT_TRUE(std::isfinite(emulator.query(set.overrides[0]).biomarkers.at("ESV_LV")));
 }
+
+// `heartemu train --time-limit` / `--resume` (TrainSpec::time_limit_seconds, TrainSpec::resume): a
+// training stopped at its checkpoints (here at every one: a time limit of 0 s) and resumed each time,
+// over two fits (the first and the relative fine-tuning), writes the model of the uninterrupted run bit
+// for bit (weights, Adam's moments, early-stopping state restored); a state of another spec is refused.
+TEST(Train, ResumedAfterEveryCheckpointGivesTheUninterruptedModel) {
+  auto text = std::string(kSpec);
+  text.replace(text.find("adam_iterations = 4"), 19, "adam_iterations = 7");
+  text.replace(text.find("checkpoint_every = 0"), 20, "checkpoint_every = 3\nrelative_floor = 0.1\nrelative_iterations = 4");
+  const auto spec = training::parse_train_spec(text, "toy.toml");
+  const auto dir = std::filesystem::temp_directory_path() / ("heartemu_toy_resume_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ostringstream log;
+  const std::string whole = (dir / "whole.json").string(), parts = (dir / "parts.json").string();
+  const auto a = training::train_emulator(spec, dataset(), whole, "", log);
+  EXPECT_FALSE(std::filesystem::exists(whole + ".resume"));  // removed once the model is written
+  auto stopping = spec;
+  stopping.time_limit_seconds = 0.0;
+  int stops = 0;
+  surrogate::EmulatorModel b;
+  for (bool done = false; !done && stops < 20;) {
+    try {
+      b = training::train_emulator(stopping, dataset(), parts, "", log);
+      done = true;
+    } catch (const training::TrainingStopped&) {
+      ++stops;
+      EXPECT_TRUE(std::filesystem::exists(parts + ".resume/identity"));
+      stopping.resume = true;
+    }
+  }
+  // First fit: stops after iterations 3 and 6 of 7; the relative fine-tuning (4 iterations): after 3.
+  EXPECT_EQ(stops, 3) << log.str();
+  EXPECT_NE(log.str().find("resumed fit 2 at adam iteration 3/4"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("(resumed: fit 1 as it ended)"), std::string::npos) << log.str();
+  ASSERT_EQ(a.chambers.size(), b.chambers.size());
+  for (std::size_t c = 0; c < a.chambers.size(); ++c) {
+    ASSERT_EQ(a.chambers[c].layers.size(), b.chambers[c].layers.size());
+    for (std::size_t l = 0; l < a.chambers[c].layers.size(); ++l) {
+      EXPECT_EQ(a.chambers[c].layers[l].W, b.chambers[c].layers[l].W) << a.chambers[c].name << " layer " << l;
+      EXPECT_EQ(a.chambers[c].layers[l].b, b.chambers[c].layers[l].b) << a.chambers[c].name << " layer " << l;
+    }
+  }
+  EXPECT_EQ(a.errors, b.errors);
+  // A state of another spec, or none, is refused.
+  stopping.resume = false;
+  EXPECT_THROW(training::train_emulator(stopping, dataset(), parts, "", log), training::TrainingStopped);
+  auto other = training::parse_train_spec(spec_with("[training]", "learning_rate_decay = 0.5"), "toy.toml");
+  other.checkpoint_every = 3;
+  other.resume = true;
+  EXPECT_THROW(training::train_emulator(other, dataset(), parts, "", log), heartemu::InputError);
+  auto fresh = spec;
+  fresh.resume = true;
+  EXPECT_THROW(training::train_emulator(fresh, dataset(), (dir / "none.json").string(), "", log), heartemu::InputError);
+  std::filesystem::remove_all(dir);
+}

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -235,7 +236,13 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
   using Fit = void (*)(const TrainSpec*, TrainingSet*, std::ostream*, const std::string*, bool, TrainReport*);
   static const auto fit = reinterpret_cast<Fit>(surrogate::torch_plugin_symbol("heartemu_torch_fit_chambers"));
   TrainReport report;
+  ++set.fit_stage;
   fit(&spec, &set, &progress, &checkpoint_path, sensitivity_chambers_only, &report);
+  if (set.stopped) {
+    throw TrainingStopped("train: stopped at the time limit (" + format_number(set.time_limit_seconds) +
+                          " s) in fit " + std::to_string(set.fit_stage) + "; its state is in " + set.resume_dir +
+                          ": run the same command with --resume to continue");
+  }
   return report;
 }
 
@@ -860,6 +867,38 @@ void relinearize_sensitivities(const TrainSpec& spec, TrainingSet& set, int roun
 
 namespace {
 
+/// TrainingSet's resumable state in out_path.resume/ (TrainSpec::resume): without --resume any old
+/// state is cleared; with it, the state must be of the same spec text and dataset (its `identity`).
+void prepare_resume_state(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
+                          TrainingSet& set, std::ostream& progress) {
+  if (spec.checkpoint_every <= 0) {
+    if (spec.resume) throw InputError("train --resume: the spec sets checkpoint_every = 0, so no state was kept");
+    return;
+  }
+  namespace fs = std::filesystem;
+  set.resume_dir = out_path + ".resume";
+  set.time_limit_seconds = spec.time_limit_seconds;
+  const std::string identity = spec.spec_text + "\n[dataset] " + fs::absolute(dataset_dir).lexically_normal().string() + "\n";
+  const std::string identity_path = set.resume_dir + "/identity";
+  if (spec.resume) {
+    if (!fs::exists(identity_path)) {
+      throw InputError("train --resume: no saved state in " + set.resume_dir + " (run without --resume to start)");
+    }
+    if (read_text_file(identity_path) != identity) {
+      throw InputError("train --resume: " + set.resume_dir + " was written by another spec or dataset " +
+                       "(run without --resume to start over)");
+    }
+    set.resume = true;
+    progress << "train: resuming from " << set.resume_dir << "\n";
+    return;
+  }
+  std::error_code ec;
+  fs::remove_all(set.resume_dir, ec);
+  fs::create_directories(set.resume_dir, ec);
+  std::ofstream(identity_path, std::ios::binary) << identity;
+  if (!fs::exists(identity_path)) throw InputError("train: cannot write " + identity_path);
+}
+
 /// One seed's pipeline (train_emulator without the screen); the sensitivities are read from (or
 /// measured into) sensitivity_path.
 surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
@@ -867,6 +906,7 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
                                         std::ostream& progress) {
   const auto start = std::chrono::steady_clock::now();
   TrainingSet set = build_training_set(spec, dataset_dir);
+  prepare_resume_state(spec, dataset_dir, out_path, set, progress);
   int counts[3] = {0, 0, 0};
   for (int s : set.split) ++counts[s];
   const long augmented = std::count(set.sample_index.begin(), set.sample_index.end(), -1LL);
@@ -913,6 +953,12 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
   }
   int closed_loop_augmented = 0;
   double closed_loop_validation_objective = std::numeric_limits<double>::quiet_NaN();  // ClosedLoopFitReport
+  if (spec.closed_loop_fit_iterations > 0 && set.time_limit_seconds >= 0.0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - set.started).count() >= set.time_limit_seconds) {
+    throw TrainingStopped("train: stopped at the time limit (" + format_number(set.time_limit_seconds) +
+                          " s) before the closed-loop fit; the fits before it are in " + set.resume_dir +
+                          ": run the same command with --resume to continue");
+  }
   if (spec.closed_loop_fit_iterations > 0) {
     ClosedLoopFitOptions o;
     o.iterations = spec.closed_loop_fit_iterations;
@@ -1032,6 +1078,10 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
   m.training["wall_seconds"] =
       format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   surrogate::save_model(out_path, m);
+  if (!set.resume_dir.empty()) {  // the model is written: its resumable state has served
+    std::error_code ec;
+    std::filesystem::remove_all(set.resume_dir, ec);
+  }
   return m;
 }
 

@@ -15,6 +15,7 @@
 /// the FOM) of the validation split, the test split and an optional held-out dataset are stored in
 /// the model file.
 
+#include <chrono>
 #include <map>
 #include <ostream>
 #include <string>
@@ -178,6 +179,21 @@ struct TrainSpec {
   std::string initial_weights;
   int checkpoint_every = 50;       ///< write MODEL.checkpoint every this many iterations (0 = never)
   std::string spec_text;           ///< the spec file as written
+  // Set by the command line (`heartemu train --resume`, `--time-limit`), not by the spec file:
+  /// Continue from MODEL.resume/ (the state of an interrupted run of the same spec and dataset):
+  /// finished chamber fits are taken as they ended, an unfinished one continues from its last
+  /// checkpoint with its optimizer state, so the model is the one an uninterrupted run writes.
+  bool resume = false;
+  /// Wall-clock budget [s] (< 0 = none): at the first checkpoint after it the teacher-forced fits
+  /// save their state and the training stops with TrainingStopped.
+  double time_limit_seconds = -1.0;
+};
+
+/// The training stopped at TrainSpec::time_limit_seconds with its state in MODEL.resume/
+/// (`heartemu train` exit status 5; rerun with --resume).
+class TrainingStopped : public std::runtime_error {
+ public:
+  explicit TrainingStopped(const std::string& message) : std::runtime_error(message) {}
 };
 
 /// Reads a spec TOML ([emulator], [chambers.X], [training]). InputError naming the key.
@@ -218,6 +234,14 @@ struct TrainingSet {
   /// closed-loop fit's trace residuals, ClosedLoopFitOptions::trace_weight).
   std::vector<std::vector<std::vector<double>>> volume;
   double beat_period = 0.0;         ///< T_HB [s]
+  // Resumable state of the teacher-forced fits (TrainSpec::resume): one file per fit call and
+  // chamber, resume_dir/stage<K>_<chamber>.{state,done}.pt; K counts fit_chambers calls in order.
+  std::string resume_dir;           ///< "" = no state kept
+  bool resume = false;              ///< read the state found there
+  int fit_stage = 0;                ///< fit_chambers calls so far
+  double time_limit_seconds = -1.0;  ///< TrainSpec::time_limit_seconds
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  bool stopped = false;             ///< a fit stopped at the time limit
 };
 
 /// Appends spec.augment RU-response trajectories per dataset sample of the training split

@@ -5,9 +5,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
+#include "core/errors.hpp"
 #include "core/text_format.hpp"
 #include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/train.hpp"
@@ -175,6 +178,83 @@ Batch gather(const ChamberTrajectories& tr, const std::vector<int>& split, int w
   return b;
 }
 
+/// Resumable state of one chamber's fit (TrainingSet::resume_dir): the weights, the best weights so
+/// far, Adam's moments and the scalars of the loop, so that the continued fit is the uninterrupted one.
+struct FitState {
+  Net n, best;
+  int iteration = 0;  ///< Adam iterations done
+  double best_validation = 0.0, train_loss = 0.0, rms = 0.0;
+  int since_best = 0;
+};
+
+void write_net(torch::serialize::OutputArchive& a, const std::string& prefix, const Net& n) {
+  for (std::size_t l = 0; l < n.W.size(); ++l) {
+    a.write(prefix + "W" + std::to_string(l), n.W[l].detach());
+    a.write(prefix + "b" + std::to_string(l), n.b[l].detach());
+  }
+}
+
+Net read_net(torch::serialize::InputArchive& a, const std::string& prefix, const Net& shape) {
+  Net n;
+  n.latent = shape.latent;
+  for (std::size_t l = 0; l < shape.W.size(); ++l) {
+    Tensor W, b;
+    a.read(prefix + "W" + std::to_string(l), W);
+    a.read(prefix + "b" + std::to_string(l), b);
+    if (!W.sizes().equals(shape.W[l].sizes()) || !b.sizes().equals(shape.b[l].sizes())) {
+      throw InputError("train --resume: a saved chamber state has other layer shapes than this spec");
+    }
+    n.W.push_back(W.clone().set_requires_grad(true));
+    n.b.push_back(b.clone().set_requires_grad(true));
+  }
+  return n;
+}
+
+Tensor scalar(double v) { return torch::tensor(v, kF64); }
+
+/// Writes the state (and Adam's, when given) to path atomically: a crash leaves the previous file.
+void save_fit_state(const std::string& path, const FitState& f, const torch::optim::Adam* adam) {
+  torch::serialize::OutputArchive a;
+  write_net(a, "n.", f.n);
+  write_net(a, "best.", f.best);
+  a.write("iteration", scalar(f.iteration));
+  a.write("best_validation", scalar(f.best_validation));
+  a.write("train_loss", scalar(f.train_loss));
+  a.write("rms", scalar(f.rms));
+  a.write("since_best", scalar(f.since_best));
+  if (adam) {
+    torch::serialize::OutputArchive o;
+    adam->save(o);
+    a.write("adam", o);
+  }
+  const std::string tmp = path + ".tmp";
+  a.save_to(tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+/// Reads a state written by save_fit_state; Adam's moments into *adam when given.
+FitState load_fit_state(const std::string& path, const Net& shape, torch::optim::Adam* adam) {
+  torch::serialize::InputArchive a;
+  a.load_from(path);
+  FitState f;
+  f.n = read_net(a, "n.", shape);
+  f.best = read_net(a, "best.", shape);
+  Tensor t;
+  a.read("iteration", t), f.iteration = static_cast<int>(t.item<double>());
+  a.read("best_validation", t), f.best_validation = t.item<double>();
+  a.read("train_loss", t), f.train_loss = t.item<double>();
+  a.read("rms", t), f.rms = t.item<double>();
+  a.read("since_best", t), f.since_best = static_cast<int>(t.item<double>());
+  if (adam) {
+    torch::serialize::InputArchive o;
+    a.read("adam", o);
+    adam->load(o);
+  }
+  return f;
+}
+
+bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
+
 }  // namespace
 
 TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ostream& progress,
@@ -208,6 +288,22 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     const bool has_val = validation.defined();
     const double dt = set.model.dt, tau = net.time_scale;
     Net n = nets[c];
+    // TrainingSet::resume_dir: this fit's state files (stage = the fit_chambers call, 1-based).
+    const std::string state_path = set.resume_dir.empty() ? std::string()
+        : set.resume_dir + "/stage" + std::to_string(set.fit_stage) + "_" + net.name + ".state.pt";
+    const std::string done_path = set.resume_dir.empty() ? std::string()
+        : set.resume_dir + "/stage" + std::to_string(set.fit_stage) + "_" + net.name + ".done.pt";
+    if (set.resume && !done_path.empty() && file_exists(done_path)) {  // this fit had ended: as it ended
+      const FitState f = load_fit_state(done_path, n, nullptr);
+      std::lock_guard<std::mutex> lock(mutex);
+      export_net(f.best, net);
+      report.final_loss[net.name + ".train"] = f.train_loss;
+      report.final_loss[net.name + ".validation"] = f.best_validation;
+      progress << "train " << net.name << ": done (resumed: fit " << set.fit_stage << " as it ended), loss "
+               << format_number(f.train_loss) << " validation " << format_number(f.best_validation)
+               << " (validation RMS of P̄ " << format_number(f.rms) << ")\n" << std::flush;
+      return;
+    }
     // Squared error of P̄, optionally relative: (P̂ − P)/(P + floor) weighs the relaxed phases, where a
     // small absolute error is a large share of the wall stress (TrainSpec::relative_floor); plus the
     // biomarker term (TrainSpec::biomarker_weight): the closed-loop relative biomarker errors the P̄
@@ -232,12 +328,26 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
       torch::NoGradGuard g;
       return loss_of(nn, has_val ? validation : train).item<double>();
     };
-    Net best = n.clone();
-    double best_val = val_loss(n);
-    int since_best = 0;
-    double train_loss = 0.0;
+    int first = 1;  // the first Adam iteration to run
+    FitState resumed;
+    const bool resuming = set.resume && !state_path.empty() && file_exists(state_path);
+    if (resuming) {  // an unfinished fit: its weights first, then Adam on them with its saved moments
+      resumed = load_fit_state(state_path, n, nullptr);
+      n = resumed.n;
+      first = resumed.iteration + 1;
+    }
+    Net best = resuming ? resumed.best : n.clone();
+    double best_val = resuming ? resumed.best_validation : val_loss(n);
+    int since_best = resuming ? resumed.since_best : 0;
+    double train_loss = resuming ? resumed.train_loss : 0.0;
     torch::optim::Adam adam(n.parameters(), torch::optim::AdamOptions(spec.learning_rate));
-    for (int it = 1; it <= spec.adam_iterations; ++it) {
+    if (resuming) {
+      load_fit_state(state_path, n, &adam);
+      say("train " + net.name + ": resumed fit " + std::to_string(set.fit_stage) + " at adam iteration " +
+          std::to_string(resumed.iteration) + "/" + std::to_string(spec.adam_iterations) + "\n");
+    }
+    int stopped_after = 0;  // > 0: the Adam iteration after which the time limit stopped the fit
+    for (int it = first; it <= spec.adam_iterations; ++it) {
       if (spec.learning_rate_decay != 1.0) {  // TrainSpec::learning_rate_decay: exponential from learning_rate
         const double lr = spec.learning_rate * std::pow(spec.learning_rate_decay, (it - 1.0) / std::max(1, spec.adam_iterations - 1));
         for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
@@ -271,6 +381,24 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
         export_net(best, net);
         surrogate::save_model(checkpoint_path, set.model);
       }
+      if (spec.checkpoint_every > 0 && it % spec.checkpoint_every == 0 && !state_path.empty()) {
+        FitState f;
+        f.n = n, f.best = best, f.iteration = it, f.best_validation = best_val, f.since_best = since_best,
+        f.train_loss = train_loss;
+        save_fit_state(state_path, f, &adam);
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - set.started).count();
+        if (set.time_limit_seconds >= 0.0 && elapsed >= set.time_limit_seconds && it < spec.adam_iterations) {
+          stopped_after = it;
+          break;
+        }
+      }
+    }
+    if (stopped_after > 0) {
+      std::lock_guard<std::mutex> lock(mutex);
+      set.stopped = true;
+      progress << "train " << net.name << ": stopped at the time limit after adam iteration " << stopped_after << "/"
+               << spec.adam_iterations << " (state in " << state_path << ")\n" << std::flush;
+      return;
     }
     n = best.clone();
     if (spec.lbfgs_iterations > 0) {
@@ -316,6 +444,12 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
       const Batch& b = has_val ? validation : train;
       rms = std::sqrt(torch::mean(torch::square(permissivity(best, b.ext, b.instances, spec.warmup_beats, dt, tau) - b.target))
                           .item<double>());
+    }
+    if (!done_path.empty()) {
+      FitState f;
+      f.n = best, f.best = best, f.iteration = spec.adam_iterations, f.best_validation = best_val,
+      f.train_loss = train_loss, f.rms = rms;
+      save_fit_state(done_path, f, nullptr);
     }
     progress << "train " << net.name << ": done, loss " << format_number(train_loss) << " validation "
              << format_number(best_val) << " (validation RMS of P̄ " << format_number(rms) << "; largest training P "
