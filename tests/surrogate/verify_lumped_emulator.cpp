@@ -139,6 +139,13 @@ TEST(LumpedEmulator, NinthHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_ninth.csv", 30, Pairs::exactly);  // 30 periodic of 30
 }
 
+// Drawn in session 20 (seed 7057) while that session's last candidate trained, and committed before
+// any model was evaluated on it (that candidate, LV and RV hidden 24, did not finish in the session):
+// the judge of the next candidate, untouched so far.
+TEST(LumpedEmulator, TenthHeldOutSetWithinTheIssueLimits) {
+  check_held_out_set("lumped_emulator_tenth.csv", 29, Pairs::exactly);  // 29 periodic of 30
+}
+
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {
   const auto pairs = shipped_pairs("lumped_emulator_live0d.csv");
   ASSERT_EQ(pairs.size(), 4u);
