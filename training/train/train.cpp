@@ -871,8 +871,12 @@ namespace {
 /// state is cleared; with it, the state must be of the same spec text and dataset (its `identity`).
 void prepare_resume_state(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
                           TrainingSet& set, std::ostream& progress) {
+  set.started = spec.started;
   if (spec.checkpoint_every <= 0) {
     if (spec.resume) throw InputError("train --resume: the spec sets checkpoint_every = 0, so no state was kept");
+    if (spec.time_limit_seconds >= 0.0) {
+      throw InputError("train --time-limit: the spec sets checkpoint_every = 0, so no state could be kept to resume from");
+    }
     return;
   }
   namespace fs = std::filesystem;

@@ -184,9 +184,12 @@ struct TrainSpec {
   /// finished chamber fits are taken as they ended, an unfinished one continues from its last
   /// checkpoint with its optimizer state, so the model is the one an uninterrupted run writes.
   bool resume = false;
-  /// Wall-clock budget [s] (< 0 = none): at the first checkpoint after it the teacher-forced fits
-  /// save their state and the training stops with TrainingStopped.
+  /// Wall-clock budget [s] (< 0 = none), counted from `started`: at the first checkpoint after it
+  /// the teacher-forced fits save their state and the training stops with TrainingStopped (also
+  /// before the closed-loop fit). Needs checkpoint_every > 0.
   double time_limit_seconds = -1.0;
+  /// When the command began (the spec is read first; copies, e.g. the seed screen's, keep it).
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 };
 
 /// The training stopped at TrainSpec::time_limit_seconds with its state in MODEL.resume/
@@ -240,7 +243,7 @@ struct TrainingSet {
   bool resume = false;              ///< read the state found there
   int fit_stage = 0;                ///< fit_chambers calls so far
   double time_limit_seconds = -1.0;  ///< TrainSpec::time_limit_seconds
-  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point started;  ///< TrainSpec::started
   bool stopped = false;             ///< a fit stopped at the time limit
 };
 

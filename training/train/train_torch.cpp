@@ -341,7 +341,7 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     int since_best = resuming ? resumed.since_best : 0;
     double train_loss = resuming ? resumed.train_loss : 0.0;
     torch::optim::Adam adam(n.parameters(), torch::optim::AdamOptions(spec.learning_rate));
-    if (resuming) {
+    if (resuming) {  // (read again: Adam's moments load onto the parameters it was built on, the restored ones)
       load_fit_state(state_path, n, &adam);
       say("train " + net.name + ": resumed fit " + std::to_string(set.fit_stage) + " at adam iteration " +
           std::to_string(resumed.iteration) + "/" + std::to_string(spec.adam_iterations) + "\n");
