@@ -640,7 +640,8 @@ TEST(Train, SegmentStatesGiveEverySegmentItsOwnDrive) {
 // `heartemu train --time-limit` / `--resume` (TrainSpec::time_limit_seconds, TrainSpec::resume): a
 // training stopped at its checkpoints (here at every one: a time limit of 0 s) and resumed each time,
 // over two fits (the first and the relative fine-tuning), writes the model of the uninterrupted run bit
-// for bit (weights, Adam's moments, early-stopping state restored); a state of another spec is refused.
+// for bit (weights, Adam's moments, early-stopping state restored), also when the resumed runs fit
+// the chambers on two threads; a state of another spec is refused.
 TEST(Train, ResumedAfterEveryCheckpointGivesTheUninterruptedModel) {
   auto text = std::string(kSpec);
   text.replace(text.find("adam_iterations = 4"), 19, "adam_iterations = 7");
@@ -654,6 +655,7 @@ TEST(Train, ResumedAfterEveryCheckpointGivesTheUninterruptedModel) {
   EXPECT_FALSE(std::filesystem::exists(whole + ".resume"));  // removed once the model is written
   auto stopping = spec;
   stopping.time_limit_seconds = 0.0;
+  stopping.threads = 2;  // and on two threads (the uninterrupted run: one): the schedule does not matter either
   int stops = 0;
   surrogate::EmulatorModel b;
   for (bool done = false; !done && stops < 20;) {

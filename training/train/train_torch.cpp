@@ -3,6 +3,7 @@
 // into the torch module (surrogate/torch_plugin.hpp), entry point heartemu_torch_fit_chambers.
 #include <torch/torch.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -455,11 +456,15 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
              << format_number(best_val) << " (validation RMS of P̄ " << format_number(rms) << "; largest training P "
              << format_number(net.permissivity_scale) << ")\n" << std::flush;
   };
+  // Each thread takes the next chamber not yet started (not a fixed round-robin share: with 2 threads
+  // the LV and RV, the slow fits, would both fall to the second thread). The result does not depend
+  // on the schedule: the initial weights were drawn above and the fits are independent.
   const int threads = std::max(1, std::min<int>(spec.threads, static_cast<int>(nc)));
+  std::atomic<std::size_t> next_chamber{0};
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t]() {
-      for (std::size_t c = t; c < nc; c += threads) fit_one(c);
+    pool.emplace_back([&]() {
+      for (std::size_t c = next_chamber++; c < nc; c = next_chamber++) fit_one(c);
     });
   }
   for (auto& th : pool) th.join();
