@@ -230,6 +230,15 @@ TrainSpec parse_train_spec(const std::string& text, const std::string& label) {
 
 TrainSpec load_train_spec(const std::string& path) { return parse_train_spec(read_text_file(path), path); }
 
+namespace {
+
+TrainingStopped stopped_at_time_limit(const TrainSpec& spec, const TrainingSet& set, const std::string& where) {
+  return TrainingStopped("train: stopped at the time limit (" + format_number(spec.time_limit_seconds) + " s) " + where +
+                         "; the state is in " + set.resume_dir + ": run the same command with --resume to continue");
+}
+
+}  // namespace
+
 TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& progress, const std::string& checkpoint_path,
                          bool sensitivity_chambers_only) {
   // train_torch.cpp, in the torch module (surrogate/torch_plugin.hpp)
@@ -238,11 +247,7 @@ TrainReport fit_chambers(const TrainSpec& spec, TrainingSet& set, std::ostream& 
   TrainReport report;
   ++set.fit_stage;
   fit(&spec, &set, &progress, &checkpoint_path, sensitivity_chambers_only, &report);
-  if (set.stopped) {
-    throw TrainingStopped("train: stopped at the time limit (" + format_number(set.time_limit_seconds) +
-                          " s) in fit " + std::to_string(set.fit_stage) + "; its state is in " + set.resume_dir +
-                          ": run the same command with --resume to continue");
-  }
+  if (set.stopped) throw stopped_at_time_limit(spec, set, "in fit " + std::to_string(set.fit_stage));
   return report;
 }
 
@@ -871,7 +876,6 @@ namespace {
 /// state is cleared; with it, the state must be of the same spec text and dataset (its `identity`).
 void prepare_resume_state(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
                           TrainingSet& set, std::ostream& progress) {
-  set.started = spec.started;
   if (spec.checkpoint_every <= 0) {
     if (spec.resume) throw InputError("train --resume: the spec sets checkpoint_every = 0, so no state was kept");
     if (spec.time_limit_seconds >= 0.0) {
@@ -881,7 +885,6 @@ void prepare_resume_state(const TrainSpec& spec, const std::string& dataset_dir,
   }
   namespace fs = std::filesystem;
   set.resume_dir = out_path + ".resume";
-  set.time_limit_seconds = spec.time_limit_seconds;
   const std::string identity = spec.spec_text + "\n[dataset] " + fs::absolute(dataset_dir).lexically_normal().string() + "\n";
   const std::string identity_path = set.resume_dir + "/identity";
   if (spec.resume) {
@@ -892,7 +895,6 @@ void prepare_resume_state(const TrainSpec& spec, const std::string& dataset_dir,
       throw InputError("train --resume: " + set.resume_dir + " was written by another spec or dataset " +
                        "(run without --resume to start over)");
     }
-    set.resume = true;
     progress << "train: resuming from " << set.resume_dir << "\n";
     return;
   }
@@ -957,11 +959,8 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
   }
   int closed_loop_augmented = 0;
   double closed_loop_validation_objective = std::numeric_limits<double>::quiet_NaN();  // ClosedLoopFitReport
-  if (spec.closed_loop_fit_iterations > 0 && set.time_limit_seconds >= 0.0 &&
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - set.started).count() >= set.time_limit_seconds) {
-    throw TrainingStopped("train: stopped at the time limit (" + format_number(set.time_limit_seconds) +
-                          " s) before the closed-loop fit; the fits before it are in " + set.resume_dir +
-                          ": run the same command with --resume to continue");
+  if (spec.closed_loop_fit_iterations > 0 && spec.past_time_limit()) {
+    throw stopped_at_time_limit(spec, set, "before the closed-loop fit");
   }
   if (spec.closed_loop_fit_iterations > 0) {
     ClosedLoopFitOptions o;

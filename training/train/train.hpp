@@ -190,6 +190,10 @@ struct TrainSpec {
   double time_limit_seconds = -1.0;
   /// When the command began (the spec is read first; copies, e.g. the seed screen's, keep it).
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  bool past_time_limit() const {
+    return time_limit_seconds >= 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >= time_limit_seconds;
+  }
 };
 
 /// The training stopped at TrainSpec::time_limit_seconds with its state in MODEL.resume/
@@ -239,12 +243,9 @@ struct TrainingSet {
   double beat_period = 0.0;         ///< T_HB [s]
   // Resumable state of the teacher-forced fits (TrainSpec::resume): one file per fit call and
   // chamber, resume_dir/stage<K>_<chamber>.{state,done}.pt; K counts fit_chambers calls in order.
-  std::string resume_dir;           ///< "" = no state kept
-  bool resume = false;              ///< read the state found there
+  std::string resume_dir;           ///< "" = no state kept (read it with TrainSpec::resume)
   int fit_stage = 0;                ///< fit_chambers calls so far
-  double time_limit_seconds = -1.0;  ///< TrainSpec::time_limit_seconds
-  std::chrono::steady_clock::time_point started;  ///< TrainSpec::started
-  bool stopped = false;             ///< a fit stopped at the time limit
+  bool stopped = false;             ///< a fit stopped at TrainSpec::time_limit_seconds
 };
 
 /// Appends spec.augment RU-response trajectories per dataset sample of the training split

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -180,7 +180,8 @@ Batch gather(const ChamberTrajectories& tr, const std::vector<int>& split, int w
 }
 
 /// Resumable state of one chamber's fit (TrainingSet::resume_dir): the weights, the best weights so
-/// far, Adam's moments and the scalars of the loop, so that the continued fit is the uninterrupted one.
+/// far and the scalars of the loop (with Adam's moments, saved beside them), so that the continued fit
+/// is the uninterrupted one. A finished fit's record holds its best weights only.
 struct FitState {
   Net n, best;
   int iteration = 0;  ///< Adam iterations done
@@ -211,19 +212,17 @@ Net read_net(torch::serialize::InputArchive& a, const std::string& prefix, const
   return n;
 }
 
-Tensor scalar(double v) { return torch::tensor(v, kF64); }
-
-/// Writes the state (and Adam's, when given) to path atomically: a crash leaves the previous file.
+/// Writes the state to path atomically (a crash leaves the previous file): with Adam's moments for an
+/// unfinished fit, without them (and without the current weights) for a finished one.
 void save_fit_state(const std::string& path, const FitState& f, const torch::optim::Adam* adam) {
   torch::serialize::OutputArchive a;
-  write_net(a, "n.", f.n);
   write_net(a, "best.", f.best);
-  a.write("iteration", scalar(f.iteration));
-  a.write("best_validation", scalar(f.best_validation));
-  a.write("train_loss", scalar(f.train_loss));
-  a.write("rms", scalar(f.rms));
-  a.write("since_best", scalar(f.since_best));
+  const std::pair<const char*, double> scalars[] = {{"iteration", f.iteration},       {"best_validation", f.best_validation},
+                                                    {"train_loss", f.train_loss},     {"rms", f.rms},
+                                                    {"since_best", f.since_best}};
+  for (const auto& [key, v] : scalars) a.write(key, torch::tensor(v, kF64));
   if (adam) {
+    write_net(a, "n.", f.n);
     torch::serialize::OutputArchive o;
     adam->save(o);
     a.write("adam", o);
@@ -233,28 +232,24 @@ void save_fit_state(const std::string& path, const FitState& f, const torch::opt
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
 }
 
-/// Reads a state written by save_fit_state; Adam's moments into *adam when given.
-FitState load_fit_state(const std::string& path, const Net& shape, torch::optim::Adam* adam) {
-  torch::serialize::InputArchive a;
-  a.load_from(path);
+/// Reads what save_fit_state wrote into archive a (opened by the caller, so that an unfinished fit's
+/// Adam moments can be loaded from it onto the restored weights); `unfinished`: with the current weights.
+FitState read_fit_state(torch::serialize::InputArchive& a, const Net& shape, bool unfinished) {
   FitState f;
-  f.n = read_net(a, "n.", shape);
   f.best = read_net(a, "best.", shape);
-  Tensor t;
-  a.read("iteration", t), f.iteration = static_cast<int>(t.item<double>());
-  a.read("best_validation", t), f.best_validation = t.item<double>();
-  a.read("train_loss", t), f.train_loss = t.item<double>();
-  a.read("rms", t), f.rms = t.item<double>();
-  a.read("since_best", t), f.since_best = static_cast<int>(t.item<double>());
-  if (adam) {
-    torch::serialize::InputArchive o;
-    a.read("adam", o);
-    adam->load(o);
-  }
+  if (unfinished) f.n = read_net(a, "n.", shape);
+  auto scalar = [&](const char* key) {
+    Tensor t;
+    a.read(key, t);
+    return t.item<double>();
+  };
+  f.iteration = static_cast<int>(scalar("iteration"));
+  f.best_validation = scalar("best_validation");
+  f.train_loss = scalar("train_loss");
+  f.rms = scalar("rms");
+  f.since_best = static_cast<int>(scalar("since_best"));
   return f;
 }
-
-bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
 
 }  // namespace
 
@@ -294,8 +289,10 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
         : set.resume_dir + "/stage" + std::to_string(set.fit_stage) + "_" + net.name + ".state.pt";
     const std::string done_path = set.resume_dir.empty() ? std::string()
         : set.resume_dir + "/stage" + std::to_string(set.fit_stage) + "_" + net.name + ".done.pt";
-    if (set.resume && !done_path.empty() && file_exists(done_path)) {  // this fit had ended: as it ended
-      const FitState f = load_fit_state(done_path, n, nullptr);
+    if (spec.resume && !done_path.empty() && std::filesystem::exists(done_path)) {  // this fit had ended: as it ended
+      torch::serialize::InputArchive archive;
+      archive.load_from(done_path);
+      const FitState f = read_fit_state(archive, n, false);
       std::lock_guard<std::mutex> lock(mutex);
       export_net(f.best, net);
       report.final_loss[net.name + ".train"] = f.train_loss;
@@ -331,9 +328,11 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     };
     int first = 1;  // the first Adam iteration to run
     FitState resumed;
-    const bool resuming = set.resume && !state_path.empty() && file_exists(state_path);
+    torch::serialize::InputArchive archive;
+    const bool resuming = spec.resume && !state_path.empty() && std::filesystem::exists(state_path);
     if (resuming) {  // an unfinished fit: its weights first, then Adam on them with its saved moments
-      resumed = load_fit_state(state_path, n, nullptr);
+      archive.load_from(state_path);
+      resumed = read_fit_state(archive, n, true);
       n = resumed.n;
       first = resumed.iteration + 1;
     }
@@ -342,8 +341,10 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     int since_best = resuming ? resumed.since_best : 0;
     double train_loss = resuming ? resumed.train_loss : 0.0;
     torch::optim::Adam adam(n.parameters(), torch::optim::AdamOptions(spec.learning_rate));
-    if (resuming) {  // (read again: Adam's moments load onto the parameters it was built on, the restored ones)
-      load_fit_state(state_path, n, &adam);
+    if (resuming) {  // Adam's moments, onto the parameters it was built on (the restored ones)
+      torch::serialize::InputArchive moments;
+      archive.read("adam", moments);
+      adam.load(moments);
       say("train " + net.name + ": resumed fit " + std::to_string(set.fit_stage) + " at adam iteration " +
           std::to_string(resumed.iteration) + "/" + std::to_string(spec.adam_iterations) + "\n");
     }
@@ -387,8 +388,7 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
         f.n = n, f.best = best, f.iteration = it, f.best_validation = best_val, f.since_best = since_best,
         f.train_loss = train_loss;
         save_fit_state(state_path, f, &adam);
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - set.started).count();
-        if (set.time_limit_seconds >= 0.0 && elapsed >= set.time_limit_seconds && it < spec.adam_iterations) {
+        if (spec.past_time_limit() && it < spec.adam_iterations) {
           stopped_after = it;
           break;
         }
@@ -448,8 +448,7 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
     }
     if (!done_path.empty()) {
       FitState f;
-      f.n = best, f.best = best, f.iteration = spec.adam_iterations, f.best_validation = best_val,
-      f.train_loss = train_loss, f.rms = rms;
+      f.best = best, f.iteration = spec.adam_iterations, f.best_validation = best_val, f.train_loss = train_loss, f.rms = rms;
       save_fit_state(done_path, f, nullptr);
     }
     progress << "train " << net.name << ": done, loss " << format_number(train_loss) << " validation "
