@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/heap_reuse.hpp"
 #include "core/text_file.hpp"
 #include "core/text_format.hpp"
 #include "fom/lumped/one_fibre.hpp"
@@ -1092,6 +1093,7 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
 
 surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
                                         const std::string& test_dataset, std::ostream& progress) {
+  keep_freed_heap_for_reuse();  // each Adam iteration allocates and frees the same large tensors
   const std::string sensitivity_path = out_path + ".sensitivity.csv";
   if (spec.screen_seeds.empty()) return train_one_seed(spec, dataset_dir, out_path, sensitivity_path, test_dataset, progress);
   if (spec.closed_loop_fit_iterations <= 0 || spec.validation_fraction <= 0.0) {
