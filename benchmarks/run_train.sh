@@ -61,8 +61,8 @@ for width in 16 24; do
   printf "%-22s %-26s %9s %9s %9s\n" "${width}" "glibc defaults (baseline)" "${base_wall}" "${base_sys}" "1.00"
   printf "%-22s %-26s %9s %9s %9s\n" "${width}" "kept for reuse" "${wall}" "${sys}" \
     "$(python3 -c "print(f'{${base_wall} / ${wall}:.2f}')")"
-  cmp -s <(grep -v '"wall_seconds"\|"created"' "${scratch}/m${width}a.json") \
-    <(grep -v '"wall_seconds"\|"created"' "${scratch}/m${width}b.json") \
+  cmp -s <(grep -v 'wall_seconds"\|"created"' "${scratch}/m${width}a.json") \
+    <(grep -v 'wall_seconds"\|"created"' "${scratch}/m${width}b.json") \
     || echo "  note: the two models differ beyond their timing fields"
 done
 echo "host: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) (other processes share the cores)"
