@@ -146,6 +146,12 @@ TEST(LumpedEmulator, TenthHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_tenth.csv", 29, Pairs::exactly);  // 29 periodic of 30
 }
 
+// Drawn in session 21 after the tenth had judged that session's choice; evaluated with no model when
+// committed (docs/emulators.md §7 item 30): the judge of the next candidate.
+TEST(LumpedEmulator, EleventhHeldOutSetWithinTheIssueLimits) {
+  check_held_out_set("lumped_emulator_eleventh.csv", 30, Pairs::exactly);  // 30 periodic of 30
+}
+
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {
   const auto pairs = shipped_pairs("lumped_emulator_live0d.csv");
   ASSERT_EQ(pairs.size(), 4u);
