@@ -52,7 +52,7 @@ wall = time.perf_counter() - t0
 print(f"{wall:.1f} {resource.getrusage(resource.RUSAGE_CHILDREN).ru_stime:.1f}")
 PY
 }
-echo "heartemu train, first Adam stage: ${iterations} iterations on ${threads} thread(s), 37 samples + 64 RU-augmented"
+echo "heartemu train, first Adam stage of models/lumped_emulator.train.toml: ${iterations} iterations on ${threads} thread(s)"
 printf "%-22s %-26s %9s %9s %9s\n" "LV hidden width" "heap" "wall (s)" "sys (s)" "speedup"
 printf "%-22s %-26s %9s %9s %9s\n" "---------------" "----" "--------" "-------" "-------"
 for width in 16 24; do

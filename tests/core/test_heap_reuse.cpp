@@ -15,7 +15,7 @@
 TEST(HeapReuse, ABufferOfTrainingSizeComesFromTheHeapAndStaysAfterFree) {
   if (std::getenv("HEARTEMU_GLIBC_MALLOC_DEFAULTS")) GTEST_SKIP() << "HEARTEMU_GLIBC_MALLOC_DEFAULTS is set";
   heartemu::keep_freed_heap_for_reuse();
-  const std::size_t n = 24u << 20;  // 24 MiB: the LV's pre-activations at hidden width 24 (320 × 384 × 24 doubles)
+  const std::size_t n = 24u << 20;  // 24 MiB: about the LV's pre-activations at hidden width 24 (320 × 384 × 24 doubles, 23.6 MB)
   const struct mallinfo2 before = mallinfo2();
   char* p = static_cast<char*>(std::malloc(n));
   ASSERT_NE(p, nullptr);
