@@ -3,15 +3,14 @@
 // into the torch module (surrogate/torch_plugin.hpp), entry point heartemu_torch_fit_chambers.
 #include <torch/torch.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 #include "core/errors.hpp"
+#include "core/parallel_for.hpp"
 #include "core/text_format.hpp"
 #include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/train.hpp"
@@ -456,17 +455,11 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
              << format_number(net.permissivity_scale) << ")\n" << std::flush;
   };
   // Each thread takes the next chamber not yet started (not a fixed round-robin share: with 2 threads
-  // the LV and RV, the slow fits, would both fall to the second thread). The result does not depend
-  // on the schedule: the initial weights were drawn above and the fits are independent.
+  // the LV and RV, the slow fits, would both fall to the second thread); a fit's exception (e.g. a
+  // resume state of other shapes) is rethrown here. The result does not depend on the schedule: the
+  // initial weights were drawn above and the fits are independent.
   const int threads = std::max(1, std::min<int>(spec.threads, static_cast<int>(nc)));
-  std::atomic<std::size_t> next_chamber{0};
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&]() {
-      for (std::size_t c = next_chamber++; c < nc; c = next_chamber++) fit_one(c);
-    });
-  }
-  for (auto& th : pool) th.join();
+  parallel_for(nc, threads, [](int) {}, [&](int, std::size_t c) { fit_one(c); });
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
