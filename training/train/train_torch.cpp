@@ -454,12 +454,12 @@ TrainReport fit_chambers_torch(const TrainSpec& spec, TrainingSet& set, std::ost
              << format_number(best_val) << " (validation RMS of P̄ " << format_number(rms) << "; largest training P "
              << format_number(net.permissivity_scale) << ")\n" << std::flush;
   };
-  // Each thread takes the next chamber not yet started (not a fixed round-robin share: with 2 threads
-  // the LV and RV, the slow fits, would both fall to the second thread); a fit's exception (e.g. a
-  // resume state of other shapes) is rethrown here. The result does not depend on the schedule: the
+  // parallel_for hands out the next chamber not yet started (not a fixed round-robin share: with 2
+  // threads the LV and RV, the slow fits, would both fall to the second one) and rethrows a fit's
+  // exception (e.g. a resume state of other shapes). The result does not depend on the schedule: the
   // initial weights were drawn above and the fits are independent.
-  const int threads = std::max(1, std::min<int>(spec.threads, static_cast<int>(nc)));
-  parallel_for(nc, threads, [](int) {}, [&](int, std::size_t c) { fit_one(c); });
+  parallel_for(nc, std::min<int>(spec.threads, static_cast<int>(nc)), [](int) {},
+               [&](int, std::size_t c) { fit_one(c); });
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
