@@ -108,6 +108,7 @@ int emulator_train(const TrainCommandOptions& o, std::ostream& out, std::ostream
     training::TrainSpec spec = training::load_train_spec(o.spec);
     spec.resume = o.resume;
     spec.time_limit_seconds = o.time_limit_seconds;
+    spec.closed_loop_from = o.closed_loop_from;
     std::ostringstream quiet;
     std::ostream& progress = o.quiet ? static_cast<std::ostream&>(quiet) : err;
     surrogate::EmulatorModel m;

@@ -14,6 +14,7 @@ struct TrainCommandOptions {
   bool quiet = false;
   bool resume = false;              ///< continue from MODEL.resume/ (TrainSpec::resume)
   double time_limit_seconds = -1.0;  ///< stop resumably after this wall time (TrainSpec::time_limit_seconds)
+  std::string closed_loop_from;      ///< run the closed-loop fit alone from this file (TrainSpec::closed_loop_from)
 };
 /// Exit status of `heartemu train` stopped at its --time-limit (the state is kept: rerun with --resume).
 inline constexpr int kExitTrainingStopped = 5;

@@ -107,6 +107,10 @@ int main(int argc, char** argv) {
                         "Wall-clock seconds after which the training stops at its next checkpoint, resumable "
                         "(exit status 5; then --resume)")
       ->check(CLI::NonNegativeNumber);
+  train_cmd->add_option("--closed-loop-from", train_opt.closed_loop_from,
+                        "MODEL.before_closed_loop of this spec's earlier stages (another closed_loop_fit_* setting): "
+                        "run the closed-loop fit alone from it")
+      ->check(CLI::ExistingFile);
   app::QueryCommandOptions query_opt;
   auto* query_cmd = cli.add_subcommand("query", "Run an emulator (live 0D circulation) and write the output contract");
   query_cmd->add_option("model", query_opt.model, "Model file")->required();

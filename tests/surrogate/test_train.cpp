@@ -532,6 +532,55 @@ TEST(Train, SeedScreenTrainsTheSeedWithTheLowestHeldApartObjective) {
                heartemu::InputError);
 }
 
+// `train --closed-loop-from MODEL.before_closed_loop` (TrainSpec::closed_loop_from): the closed-loop
+// fit alone from the weights a whole run's earlier stages left gives that run's model bit for bit;
+// the file is refused by a spec whose earlier stages differ, accepted by one that changes only the
+// closed-loop fit, and the model records where its earlier stages came from.
+TEST(Train, ClosedLoopFromTheEarlierStagesOfAWholeRunGivesItsModel) {
+  const std::string fit = "closed_loop_fit_iterations = 1\nclosed_loop_fit_chambers = [\"LV\"]\nclosed_loop_fit_layers = 1\n";
+  const auto dir = std::filesystem::temp_directory_path() / ("heartemu_toy_clfrom_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ostringstream log;
+  const auto whole = training::train_emulator(training::parse_train_spec(std::string(kSpec) + fit, "toy.toml"), dataset(),
+                                              (dir / "whole.json").string(), "", log);
+  const std::string earlier = (dir / "whole.json.before_closed_loop").string();
+  ASSERT_TRUE(std::filesystem::exists(earlier)) << log.str();
+  auto from = training::parse_train_spec(std::string(kSpec) + fit, "toy.toml");
+  from.closed_loop_from = earlier;
+  const auto again = training::train_emulator(from, dataset(), (dir / "again.json").string(), "", log);
+  ASSERT_EQ(again.chambers.size(), whole.chambers.size());
+  for (std::size_t c = 0; c < whole.chambers.size(); ++c) {
+    for (std::size_t l = 0; l < whole.chambers[c].layers.size(); ++l) {
+      EXPECT_EQ(again.chambers[c].layers[l].W, whole.chambers[c].layers[l].W) << "chamber " << c << " layer " << l;
+      EXPECT_EQ(again.chambers[c].layers[l].b, whole.chambers[c].layers[l].b) << "chamber " << c << " layer " << l;
+    }
+  }
+  EXPECT_EQ(again.training.at("closed_loop_from"), earlier);
+  EXPECT_EQ(again.training.at("closed_loop_from_checked"), "yes");
+  EXPECT_EQ(again.training.at("closed_loop_from_sha256").size(), 64u);
+  EXPECT_EQ(whole.training.count("closed_loop_from"), 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "again.json.before_closed_loop"));  // it would repeat the file given
+  // Another closed-loop fit from the same earlier stages: accepted (two iterations move the weights on).
+  auto longer = training::parse_train_spec(spec_with("[training]", "closed_loop_fit_iterations = 2") +
+                                               "closed_loop_fit_chambers = [\"LV\"]\nclosed_loop_fit_layers = 1\n", "toy.toml");
+  longer.closed_loop_from = earlier;
+  const auto two = training::train_emulator(longer, dataset(), (dir / "two.json").string(), "", log);
+  EXPECT_NE(two.chamber("LV").layers.back().W, whole.chamber("LV").layers.back().W) << log.str();
+  // Other earlier stages (one more Adam iteration), no closed-loop fit, or with a seed screen: refused.
+  std::string more_adam(kSpec);
+  more_adam.replace(more_adam.find("adam_iterations = 4"), 19, "adam_iterations = 5");
+  auto other = training::parse_train_spec(more_adam + fit, "toy.toml");
+  other.closed_loop_from = earlier;
+  EXPECT_THROW(training::train_emulator(other, dataset(), (dir / "x.json").string(), "", log), heartemu::InputError);
+  auto no_fit = training::parse_train_spec(kSpec, "toy.toml");
+  no_fit.closed_loop_from = earlier;
+  EXPECT_THROW(training::train_emulator(no_fit, dataset(), (dir / "x.json").string(), "", log), heartemu::InputError);
+  auto screen = training::parse_train_spec(std::string(kSpec) + fit + "screen_seeds = [3]\n", "toy.toml");
+  screen.closed_loop_from = earlier;
+  EXPECT_THROW(training::train_emulator(screen, dataset(), (dir / "x.json").string(), "", log), heartemu::InputError);
+  std::filesystem::remove_all(dir);
+}
+
 // [emulator] steady_input (every chamber, unless [chambers.X] steady_input says otherwise) and
 // steady_input_stretch: the networks get one more exogenous input, the quasi-steady RU permissivity
 // (surrogate/steady_permissivity.hpp), between the drive and the known inputs; it is in (0, 1).

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -26,6 +27,7 @@
 #include "surrogate/torch_plugin.hpp"
 #include "training/dataset.hpp"
 #include "training/sample_file.hpp"
+#include "training/sha256.hpp"
 #include "training/train/closed_loop_fit.hpp"
 #include "training/train/permissivity_sensitivity.hpp"
 #include "training/train/ru_response.hpp"
@@ -906,25 +908,10 @@ void prepare_resume_state(const TrainSpec& spec, const std::string& dataset_dir,
   if (!fs::exists(identity_path)) throw InputError("train: cannot write " + identity_path);
 }
 
-/// One seed's pipeline (train_emulator without the screen); the sensitivities are read from (or
-/// measured into) sensitivity_path.
-surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
-                                        const std::string& sensitivity_path, const std::string& test_dataset,
-                                        std::ostream& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  TrainingSet set = build_training_set(spec, dataset_dir);
-  prepare_resume_state(spec, dataset_dir, out_path, set, progress);
-  int counts[3] = {0, 0, 0};
-  for (int s : set.split) ++counts[s];
-  const long augmented = std::count(set.sample_index.begin(), set.sample_index.end(), -1LL);
-  progress << "train: " << set.sample_index.size() - augmented << " ok samples (" << counts[0] - augmented << " train + "
-           << augmented << " RU-augmented, " << counts[1] << " validation, " << counts[2] << " test)";
-  if (!set.not_periodic.empty()) {
-    progress << (spec.include_not_periodic ? "; including " : "; left out ") << set.not_periodic.size()
-             << " that did not reach a limit cycle:";
-    for (long long i : set.not_periodic) progress << " " << i;
-  }
-  progress << "\n";
+/// The stages before the closed-loop fit (docs/emulators.md §2): the teacher-forced fit of P̄, the
+/// biomarker term and its rounds, the relative fine-tuning.
+TrainReport fit_earlier_stages(const TrainSpec& spec, TrainingSet& set, const std::string& out_path,
+                               const std::string& sensitivity_path, std::ostream& progress) {
   if (!spec.initial_weights.empty()) start_from_weights(set, spec.initial_weights);
   if (spec.biomarker_weight > 0.0) attach_sensitivities(spec, set, sensitivity_path, progress);
   // learning_rate_decay is of the first fit only: every later stage runs at its constant rate.
@@ -958,6 +945,77 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
     progress << "train: relative fine-tuning (floor " << format_number(spec.relative_floor) << ")\n";
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
   }
+  return report;
+}
+
+/// What the stages before the closed-loop fit depend on: the spec without the [training] keys of the
+/// closed-loop fit and of the stages after it (closed_loop_*), and the dataset's design. Stored in
+/// MODEL.before_closed_loop, checked by `train --closed-loop-from`.
+std::string earlier_stages_identity(const TrainSpec& spec, const TrainingSet& set) {
+  toml::table t = toml::parse(spec.spec_text);
+  if (toml::table* training = t["training"].as_table()) {
+    std::vector<std::string> later;
+    for (auto&& [key, value] : *training) {
+      if (key.str().rfind("closed_loop_", 0) == 0) later.emplace_back(key.str());
+    }
+    for (const auto& key : later) training->erase(key);
+  }
+  std::ostringstream text;
+  text << t << "\n[dataset design] " << set.model.dataset.at("design_sha256") << "\n";
+  return sha256_hex(text.str());
+}
+
+/// TrainSpec::closed_loop_from: the weights the earlier stages left, from a MODEL.before_closed_loop
+/// of this spec's earlier stages (its identity checked where the file has one). Returns what the
+/// model file records of it.
+std::map<std::string, std::string> start_from_earlier_stages(const TrainSpec& spec, TrainingSet& set,
+                                                             std::ostream& progress) {
+  const std::string& path = spec.closed_loop_from;
+  if (spec.closed_loop_fit_iterations <= 0) {
+    throw InputError("train --closed-loop-from: the spec has no closed-loop fit (closed_loop_fit_iterations = 0)");
+  }
+  const surrogate::EmulatorModel from = surrogate::load_model(path);
+  const auto stored = from.training.find("earlier_stages_identity");
+  if (stored == from.training.end()) {
+    progress << "train: warning: " << path << " does not record the stages that wrote it (written before heartemu "
+             << "stored their identity): not checked against this spec\n";
+  } else if (stored->second != earlier_stages_identity(spec, set)) {
+    throw InputError("train --closed-loop-from " + path + ": written by earlier stages of another spec or dataset "
+                     "(the spec's keys other than [training] closed_loop_*, or the dataset's design, differ)");
+  }
+  start_from_weights(set, path);
+  progress << "train: the earlier stages' weights from " << path << "; closed-loop fit only\n";
+  return {{"closed_loop_from", path},
+          {"closed_loop_from_sha256", sha256_file(path)},
+          {"closed_loop_from_checked", stored == from.training.end() ? "no" : "yes"}};
+}
+
+/// One seed's pipeline (train_emulator without the screen); the sensitivities are read from (or
+/// measured into) sensitivity_path.
+surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string& dataset_dir, const std::string& out_path,
+                                        const std::string& sensitivity_path, const std::string& test_dataset,
+                                        std::ostream& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  TrainingSet set = build_training_set(spec, dataset_dir);
+  prepare_resume_state(spec, dataset_dir, out_path, set, progress);
+  int counts[3] = {0, 0, 0};
+  for (int s : set.split) ++counts[s];
+  const long augmented = std::count(set.sample_index.begin(), set.sample_index.end(), -1LL);
+  progress << "train: " << set.sample_index.size() - augmented << " ok samples (" << counts[0] - augmented << " train + "
+           << augmented << " RU-augmented, " << counts[1] << " validation, " << counts[2] << " test)";
+  if (!set.not_periodic.empty()) {
+    progress << (spec.include_not_periodic ? "; including " : "; left out ") << set.not_periodic.size()
+             << " that did not reach a limit cycle:";
+    for (long long i : set.not_periodic) progress << " " << i;
+  }
+  progress << "\n";
+  TrainReport report;
+  std::map<std::string, std::string> earlier_stages_from;  // TrainSpec::closed_loop_from
+  if (spec.closed_loop_from.empty()) {
+    report = fit_earlier_stages(spec, set, out_path, sensitivity_path, progress);
+  } else {
+    earlier_stages_from = start_from_earlier_stages(spec, set, progress);
+  }
   int closed_loop_augmented = 0;
   double closed_loop_validation_objective = std::numeric_limits<double>::quiet_NaN();  // ClosedLoopFitReport
   if (spec.closed_loop_fit_iterations > 0 && spec.past_time_limit()) {
@@ -985,13 +1043,16 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
     o.checkpoint_path = out_path + ".checkpoint";
     // The model as the earlier stages left it: other closed-loop settings can start from it
     // ([training] initial_weights, the earlier stages' iterations 0) instead of repeating them.
-    surrogate::save_model(out_path + ".before_closed_loop", set.model);
+    if (spec.closed_loop_from.empty()) {
+      set.model.training["earlier_stages_identity"] = earlier_stages_identity(spec, set);
+      surrogate::save_model(out_path + ".before_closed_loop", set.model);
+    }
     if (spec.augment_stage == "closed_loop_fit" && spec.augment > 0) {
       closed_loop_augmented = augment_training_set(spec, set);
       progress << "train: " << closed_loop_augmented << " RU-augmented trajectories for the closed-loop fit's teacher-forced term\n";
     }
     progress << "train: closed-loop fit (" << o.iterations << " Levenberg-Marquardt iterations; the model before it: "
-             << out_path << ".before_closed_loop)\n";
+             << (spec.closed_loop_from.empty() ? out_path + ".before_closed_loop" : spec.closed_loop_from) << ")\n";
     const ClosedLoopFitReport r = closed_loop_fit(set, o, progress);
     report.wall_seconds += r.wall_seconds;
     closed_loop_validation_objective = r.validation_objective_after;
@@ -999,7 +1060,11 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
     const double T = steps * set.model.dt;
-    TrainSpec round_spec = spec.relative_floor > 0.0 ? later_spec : mse_spec;
+    // The stages' own settings (fit_earlier_stages): a constant rate, and the P̄ error alone unless
+    // the relative fine-tuning ran.
+    TrainSpec round_spec = spec;
+    round_spec.learning_rate_decay = 1.0;
+    if (spec.relative_floor <= 0.0) round_spec.relative_floor = 0.0, round_spec.biomarker_weight = 0.0;
     round_spec.adam_iterations = spec.closed_loop_iterations;
     // The closed-loop test errors before each round (progress only; the model file stores the final ones).
     auto test_errors = [&](const std::string& when) {
@@ -1044,6 +1109,7 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
     if (set.sample_index[i] < 0) continue;  // augmented trajectories (train.hpp)
     split_text += (split_text.empty() ? "" : ",") + std::to_string(set.sample_index[i]) + ":" + "tvs"[set.split[i]];
   }
+  m.training.insert(earlier_stages_from.begin(), earlier_stages_from.end());
   m.training["split"] = split_text;  // index:t(rain)/v(alidation)/s (test)
   if (spec.split_seed >= 0) m.training["split_seed"] = std::to_string(spec.split_seed);
   surrogate::save_model(out_path, m);  // before the closed-loop checks, which may fail
@@ -1095,6 +1161,10 @@ surrogate::EmulatorModel train_emulator(const TrainSpec& spec, const std::string
                                         const std::string& test_dataset, std::ostream& progress) {
   keep_freed_heap_for_reuse();  // each Adam iteration allocates and frees the same large tensors
   const std::string sensitivity_path = out_path + ".sensitivity.csv";
+  if (!spec.closed_loop_from.empty() && (!spec.screen_seeds.empty() || spec.resume)) {
+    throw InputError("train --closed-loop-from: not with a seed screen (screen_seeds) or --resume, which rerun or "
+                     "continue the earlier stages");
+  }
   if (spec.screen_seeds.empty()) return train_one_seed(spec, dataset_dir, out_path, sensitivity_path, test_dataset, progress);
   if (spec.closed_loop_fit_iterations <= 0 || spec.validation_fraction <= 0.0) {
     throw InputError("train: screen_seeds needs the closed-loop fit (closed_loop_fit_iterations > 0) and validation "

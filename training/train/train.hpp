@@ -188,6 +188,11 @@ struct TrainSpec {
   /// the teacher-forced fits save their state and the training stops with TrainingStopped (also
   /// before the closed-loop fit). Needs checkpoint_every > 0.
   double time_limit_seconds = -1.0;
+  /// A MODEL.before_closed_loop of this spec's earlier stages (`--closed-loop-from`): its weights
+  /// replace those stages, so only the closed-loop fit (and what follows it) runs. Checked against
+  /// the identity the file stores of the spec without its [training] closed_loop_* keys and of the
+  /// dataset; the model file records the path and its SHA-256. "" = run every stage.
+  std::string closed_loop_from;
   /// When the command began (the spec is read first; copies, e.g. the seed screen's, keep it).
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   bool past_time_limit() const {
