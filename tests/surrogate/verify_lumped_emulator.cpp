@@ -13,10 +13,11 @@
 //   models/lumped_emulator_fifth.csv   a fifth (lumped_emulator_fifth.toml, seed 7019; 28 of 30 periodic),
 //                                      drawn in session 15 before that session's candidates were trained
 // Also: calibrate() recovers known parameters from targets the shipped emulator generated itself.
-// STATUS (session 18's model: segment states in the LV, RU-augmented fit, then the two-layer
-// closed-loop fit): it meets the live-0D limits and every limit on the first, second, third, fourth,
-// fifth and seventh held-out sets; it misses the sixth (sample 23 alternates) and the eighth (ESV_RV
-// 2.29 % at sample 26; docs/emulators.md §7), so those tests fail today, hence the label `slow`.
+// STATUS (session 23's model: segment states in the LV, six RU-augmented trajectories per sample,
+// 20 closed-loop iterations): it meets every limit on the eleven held-out sets and the live-0D set
+// (docs/emulators.md §7, item 32; the iteration count was chosen on sets 1-10 and judged by the
+// eleventh). The twelfth set is the next candidate's judge and was not run on this model. The
+// label is `slow` for the minutes these take, and because a retrained model may miss a set.
 // Requirements of the emulator issue: held-out relative errors ≤ 2 % on EDV, ESV, SV, pmax of both
 // ventricles and ≤ 5 % on Qmax_AV, Qmax_PV; live 0D ≤ 5 % on all of them. Every error is printed.
 #include <gtest/gtest.h>
@@ -127,7 +128,7 @@ TEST(LumpedEmulator, SeventhHeldOutSetWithinTheIssueLimits) {
 
 // Drawn in session 16 (seed 7039) and kept from every model until session 18's: it FAILS on ESV_RV
 // only (−2.29 % at sample 26, a_XB at the low end; ESV_LV 0.95 %; session 17's model: ESV_LV 3.85 %,
-// ESV_RV 3.46 %).
+// ESV_RV 3.46 %). Session 21's model failed it by ESV_LV −2.58 % at sample 6; session 23's passes (0.90 %).
 TEST(LumpedEmulator, EighthHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_eighth.csv", 28, Pairs::exactly);  // 28 periodic of 30
 }
@@ -147,9 +148,16 @@ TEST(LumpedEmulator, TenthHeldOutSetWithinTheIssueLimits) {
 }
 
 // Drawn in session 21 after the tenth had judged that session's choice; evaluated with no model when
-// committed (docs/emulators.md §7 item 30): the judge of the next candidate.
+// committed (docs/emulators.md §7 item 30): the judge of session 23's choice, which passes (ESV_LV
+// 0.90 %; session 21's model fails it by ESV_LV +2.28 % at sample 1).
 TEST(LumpedEmulator, EleventhHeldOutSetWithinTheIssueLimits) {
   check_held_out_set("lumped_emulator_eleventh.csv", 30, Pairs::exactly);  // 30 periodic of 30
+}
+
+// Drawn in session 23 (seed 7079) after the eleventh had judged that session's choice; evaluated with
+// no model when committed (docs/emulators.md §7 item 32): the judge of the next candidate.
+TEST(LumpedEmulator, TwelfthHeldOutSetWithinTheIssueLimits) {
+  check_held_out_set("lumped_emulator_twelfth.csv", 30, Pairs::exactly);  // 30 periodic of 30
 }
 
 TEST(LumpedEmulator, LiveCirculationOutsideTheTrainingRangeWithinFivePercent) {

@@ -1041,8 +1041,8 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
     o.warmup_beats = spec.warmup_beats;
     o.threads = spec.threads;
     o.checkpoint_path = out_path + ".checkpoint";
-    // The model as the earlier stages left it: other closed-loop settings can start from it
-    // ([training] initial_weights, the earlier stages' iterations 0) instead of repeating them.
+    // The model as the earlier stages left it, with their identity: other closed-loop settings can
+    // start from it (`train --closed-loop-from`) instead of repeating them.
     if (spec.closed_loop_from.empty()) {
       set.model.training["earlier_stages_identity"] = earlier_stages_identity(spec, set);
       surrogate::save_model(out_path + ".before_closed_loop", set.model);
