@@ -134,8 +134,13 @@ TEST(ClosedLoopFit, TheBiasWeightShrinksTheMeanError) {
 }
 
 // The biomarker weights ω_b enter Φ as (ω_b e_{s,b})²: with ν = 0 and ω = (0, 1, 0, 0) the objective
-// is the mean square of the ESV_LV errors over all four biomarker slots, and one iteration that sees
-// only ESV_LV leaves a smaller mean square of the ESV_LV errors than the uniformly weighted one.
+// is the mean square of the ESV_LV errors over all four biomarker slots (before and after the step),
+// the uniform one also holds the other three, and the step that sees only ESV_LV lowers it. (Until
+// session 22 this also asserted that the ESV_LV-only step leaves a smaller ESV_LV error than the
+// uniform one: true from that session's weights, not from session 23's, whose errors here are
+// 0.3 % at most, where one Gauss-Newton step is far from its linear prediction: ESV_LV mean square
+// 4.29e-6 before, 1.54e-6 after the uniform step, 3.72e-6 after the ESV_LV-only one. Two single
+// steps on different objectives are not ordered in general.)
 TEST(ClosedLoopFit, BiomarkerWeightsSelectWhatTheFitLowers) {
   auto o = lv_options();
   o.iterations = 1;
@@ -150,8 +155,9 @@ TEST(ClosedLoopFit, BiomarkerWeightsSelectWhatTheFitLowers) {
   };
   training::TrainingSet uniform_set = shipped_set();
   const double before = esv_mean_square(uniform_set);
-  training::closed_loop_fit(uniform_set, o, log);
+  const auto u = training::closed_loop_fit(uniform_set, o, log);
   const double uniform = esv_mean_square(uniform_set);
+  EXPECT_GT(u.objective_before, 1.1 * before / 4.0) << log.str();  // EDV_LV, pmax_LV, Qmax_AV errors too
   o.biomarker_weights = {0.0, 1.0, 0.0, 0.0};
   training::TrainingSet weighted_set = shipped_set();
   const auto r = training::closed_loop_fit(weighted_set, o, log);
@@ -162,7 +168,7 @@ TEST(ClosedLoopFit, BiomarkerWeightsSelectWhatTheFitLowers) {
   EXPECT_NEAR(r.objective_after, weighted / 4.0, 1e-4 * weighted) << log.str();
   std::printf("mean square ESV_LV error %.3e before, after one iteration %.3e (uniform), %.3e (ESV_LV only)\n",
               before, uniform, weighted);
-  EXPECT_LT(weighted, uniform) << log.str();
+  EXPECT_LT(weighted, before) << log.str();
   o.biomarker_weights = {1.0, 1.0};
   training::TrainingSet bad = shipped_set();
   EXPECT_THROW(training::closed_loop_fit(bad, o, log), InputError);

@@ -68,8 +68,10 @@ TEST(EmulatorLoop, ShippedModelQueryEqualsTheGenericStepper) {
   // Both to the limit cycle at 1e-8, without the jump: at 1e-4 the two can stop one beat apart, 1e-4
   // of the state from each other, and the cold start's implicit-Euler substeps leave a difference
   // that decays only at the slow mode's 0.93 per beat.
-  // (Session 18's model: R_AR_SYS 0.52 and Koff 3.9 keep FixedStepper in BDF2, R_AR_SYS 0.56 did not: 147 substeps.)
-  for (std::vector<std::string> set : {std::vector<std::string>{"circulation.R_AR_SYS=0.52"},
+  // (Session 18's model: R_AR_SYS 0.52 and Koff 3.9 keep FixedStepper in BDF2, R_AR_SYS 0.56 did not: 147 substeps.
+  // Session 23's: R_AR_SYS 0.48, 0.50 and Koff 3.3-4.8 do (differences 0.8-2.7e-7), R_AR_SYS 0.52-0.60 do not:
+  // 169-324 substeps, differences 3e-3.)
+  for (std::vector<std::string> set : {std::vector<std::string>{"circulation.R_AR_SYS=0.50"},
                                        std::vector<std::string>{"lumped.rdq20.Koff=3.9"}}) {
     set.insert(set.end(), {"circulation.cycle_tolerance=1e-8", "circulation.max_beats=600"});
     QueryOptions dedicated, generic;
