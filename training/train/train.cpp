@@ -1015,6 +1015,10 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
     report = fit_earlier_stages(spec, set, out_path, sensitivity_path, progress);
   } else {
     earlier_stages_from = start_from_earlier_stages(spec, set, progress);
+    // Closed-loop rounds after the relative fine-tuning keep its biomarker term (below).
+    if (spec.closed_loop_rounds > 0 && spec.relative_floor > 0.0 && spec.biomarker_weight > 0.0) {
+      attach_sensitivities(spec, set, sensitivity_path, progress);
+    }
   }
   int closed_loop_augmented = 0;
   double closed_loop_validation_objective = std::numeric_limits<double>::quiet_NaN();  // ClosedLoopFitReport
