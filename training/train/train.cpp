@@ -632,19 +632,33 @@ std::vector<double> teacher_forced_error(const surrogate::ChamberNet& net, const
 
 namespace {
 
-/// TrainSpec::initial_weights: the chamber weights of another model file, checked against this set's chambers.
-void start_from_weights(TrainingSet& set, const std::string& path) {
-  const surrogate::EmulatorModel from = surrogate::load_model(path);
+/// The chamber weights of another model (TrainSpec::initial_weights, closed_loop_from), checked against
+/// this set's chambers; `label` names where they come from in the error.
+void start_from_weights(TrainingSet& set, const surrogate::EmulatorModel& from, const std::string& label) {
   for (auto& net : set.model.chambers) {
     const surrogate::ChamberNet& other = from.chamber(net.name);
     if (other.input_size() != net.input_size() || other.latent != net.latent || other.drive_scale != net.drive_scale ||
         other.log_drive != net.log_drive || other.steady_input != net.steady_input || other.steady_reference != net.steady_reference ||
         other.segment_states != net.segment_states || other.layers.empty()) {
-      throw InputError("[training] initial_weights = " + path + ": chamber " + net.name +
+      throw InputError(label + ": chamber " + net.name +
                        " has other inputs, latent size or drive scale than this spec and dataset, or no weights");
     }
     net.layers = other.layers;
   }
+}
+
+/// The settings of every stage after the first fit: a constant learning rate (learning_rate_decay
+/// is of the first fit only).
+TrainSpec constant_rate(TrainSpec spec) {
+  spec.learning_rate_decay = 1.0;
+  return spec;
+}
+
+/// The same stage on the squared error of P̄ alone: no relative floor, no biomarker term.
+TrainSpec p_error_only(TrainSpec spec) {
+  spec.relative_floor = 0.0;
+  spec.biomarker_weight = 0.0;
+  return spec;
 }
 
 /// The sensitivity options of a spec's biomarker term (windows and chambers; the rest default).
@@ -912,16 +926,12 @@ void prepare_resume_state(const TrainSpec& spec, const std::string& dataset_dir,
 /// biomarker term and its rounds, the relative fine-tuning.
 TrainReport fit_earlier_stages(const TrainSpec& spec, TrainingSet& set, const std::string& out_path,
                                const std::string& sensitivity_path, std::ostream& progress) {
-  if (!spec.initial_weights.empty()) start_from_weights(set, spec.initial_weights);
+  if (!spec.initial_weights.empty()) {
+    start_from_weights(set, surrogate::load_model(spec.initial_weights), "[training] initial_weights = " + spec.initial_weights);
+  }
   if (spec.biomarker_weight > 0.0) attach_sensitivities(spec, set, sensitivity_path, progress);
-  // learning_rate_decay is of the first fit only: every later stage runs at its constant rate.
-  TrainSpec later_spec = spec;
-  later_spec.learning_rate_decay = 1.0;
-  TrainSpec mse_spec = spec;
-  mse_spec.relative_floor = 0.0;
-  mse_spec.biomarker_weight = 0.0;
-  TrainReport report = fit_chambers(mse_spec, set, progress, out_path + ".checkpoint");
-  mse_spec.learning_rate_decay = 1.0;
+  TrainReport report = fit_chambers(p_error_only(spec), set, progress, out_path + ".checkpoint");
+  const TrainSpec mse_spec = constant_rate(p_error_only(spec));
   if (spec.biomarker_weight > 0.0) {
     TrainSpec biomarker_spec = mse_spec;
     biomarker_spec.biomarker_weight = spec.biomarker_weight;
@@ -940,7 +950,7 @@ TrainReport fit_earlier_stages(const TrainSpec& spec, TrainingSet& set, const st
     }
   }
   if (spec.relative_floor > 0.0) {
-    TrainSpec relative_spec = later_spec;
+    TrainSpec relative_spec = constant_rate(spec);
     relative_spec.adam_iterations = spec.relative_iterations;
     progress << "train: relative fine-tuning (floor " << format_number(spec.relative_floor) << ")\n";
     report = fit_chambers(relative_spec, set, progress, out_path + ".checkpoint");
@@ -983,7 +993,7 @@ std::map<std::string, std::string> start_from_earlier_stages(const TrainSpec& sp
     throw InputError("train --closed-loop-from " + path + ": written by earlier stages of another spec or dataset "
                      "(the spec's keys other than [training] closed_loop_*, or the dataset's design, differ)");
   }
-  start_from_weights(set, path);
+  start_from_weights(set, from, "train --closed-loop-from " + path);
   progress << "train: the earlier stages' weights from " << path << "; closed-loop fit only\n";
   return {{"closed_loop_from", path},
           {"closed_loop_from_sha256", sha256_file(path)},
@@ -1064,11 +1074,8 @@ surrogate::EmulatorModel train_one_seed(const TrainSpec& spec, const std::string
   if (spec.closed_loop_rounds > 0) {
     const int steps = set.chambers.front().steps;
     const double T = steps * set.model.dt;
-    // The stages' own settings (fit_earlier_stages): a constant rate, and the P̄ error alone unless
-    // the relative fine-tuning ran.
-    TrainSpec round_spec = spec;
-    round_spec.learning_rate_decay = 1.0;
-    if (spec.relative_floor <= 0.0) round_spec.relative_floor = 0.0, round_spec.biomarker_weight = 0.0;
+    // The P̄ error alone unless the relative fine-tuning ran (then its loss).
+    TrainSpec round_spec = constant_rate(spec.relative_floor > 0.0 ? spec : p_error_only(spec));
     round_spec.adam_iterations = spec.closed_loop_iterations;
     // The closed-loop test errors before each round (progress only; the model file stores the final ones).
     auto test_errors = [&](const std::string& when) {
