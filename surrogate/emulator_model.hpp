@@ -108,6 +108,9 @@ struct ChamberNet {
   std::vector<DenseLayer> layers;        ///< hidden (tanh) ..., output (linear, 2·latent rows: o_a, o_k)
   /// Entries of u after z, d and the quasi-steady permissivity (harmonics, activation features, θ̂):
   /// the inputs known ahead.
+  /// Whether the known inputs change along the beat (phase harmonics, activation features); else
+  /// they are θ̂ alone, the same at every step.
+  bool known_inputs_vary() const { return harmonics > 0 || !decays.empty(); }
   int known_size() const { return 2 * harmonics + static_cast<int>(decays.size()) + static_cast<int>(theta.size()); }
   /// Entries of u that depend on the stretch of the step: d, and P_ss when steady_input.
   int drive_size() const { return steady_input ? 2 : 1; }

@@ -38,7 +38,9 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
   for (std::size_t c = 0; c < nc; ++c) v_index_[c] = network_->state_index("V_" + model_.chambers[c].name);
 
   // What repeats every beat, tabulated once per step: the known inputs (phase harmonics, activation
-  // features, θ̂) and the mean calcium c̄; the drive u[latent] = c̄/K_d(λ) is formed at run time.
+  // features, θ̂; one row when they are θ̂ alone) and the mean calcium c̄; the drive
+  // u[latent] = c̄/K_d(λ) is formed at run time. (A row per step of constant θ̂ made the batch's
+  // network_input a sixth of its time: eight lanes' tables stream out of L2.)
   table_.resize(nc);
   calcium_.resize(nc);
   segment_calcium_.resize(nc);
@@ -54,14 +56,15 @@ QueryLane::QueryLane(const EmulatorModel& model, const std::vector<std::string>&
   for (std::size_t c = 0; c < nc; ++c) {
     const ChamberNet& net = model_.chambers[c];
     const int n_in = net.input_size();
-    table_[c].assign(static_cast<std::size_t>(steps_) * n_in, 0.0);
+    const int rows = net.known_inputs_vary() ? steps_ : 1;
+    table_[c].assign(static_cast<std::size_t>(rows) * n_in, 0.0);
     calcium_[c].resize(steps_);
     const ChamberQuery& q = ec_.queries[c];
     const std::size_t segments = q.segment_times.size();
     const bool per_segment = net.steady_input || net.segment_states;
     if (per_segment) segment_calcium_[c].resize(static_cast<std::size_t>(steps_) * segments);
     for (int n = 0; n < steps_; ++n) {
-      known_inputs(net, q, n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + net.drive_size()]);
+      if (n < rows) known_inputs(net, q, n * dt_, p.T_HB, &table_[c][n * n_in + net.latent + net.drive_size()]);
       if (!per_segment) {
         calcium_[c][n] = mean_calcium(q, n * dt_);
         continue;
@@ -149,7 +152,7 @@ double QueryLane::stretch(std::size_t c) const {
 void QueryLane::network_input(std::size_t c, std::size_t k, double* u, int stride) const {
   const ChamberNet& net = model_.chambers[c];
   const int n_in = net.input_size(), m = net.latent;
-  const double* row = &table_[c][static_cast<std::size_t>(n_) * n_in];
+  const double* row = &table_[c][net.known_inputs_vary() ? static_cast<std::size_t>(n_) * n_in : 0];
   const double* z = &z_[c][k * static_cast<std::size_t>(m)];
   for (int j = 0; j < m; ++j) u[j * stride] = z[j];
   const ChamberQuery& q = ec_.queries[c];
