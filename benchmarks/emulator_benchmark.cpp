@@ -8,21 +8,37 @@
 //   BM_emulator_batch   100 queries at Latin-hypercube points of the training box, each to its limit
 //                       cycle from the previous one (as `query --samples` did before the lockstep batch); items = heartbeats
 //   BM_emulator_lockstep the same 100 queries eight at a time in lockstep SIMD (Emulator::query_batch)
+//   BM_emulator_threads/N 1000 Latin-hypercube points of the training box on N threads, as `query
+//                       --samples --threads N` runs them (query_in_parallel: each thread's share in
+//                       lockstep); wall time; N = 1, 2, 4, ... up to the hardware threads; counters:
+//                       beats/s, the ratio to N = 1 of this run (the baseline), the ratio to the FOM
 // Requirements (issue): a 0.8 s beat in < 0.8 ms (1000x real time), >= 1e4 beats/s in batch.
+// HEARTEMU_SOURCE_DIR in the environment replaces the checkout compiled in (the binary run from a
+// copy of the tree on another machine: benchmarks/bundle_emulator_benchmark.sh).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <thread>
 
 #include "fom/lumped/lumped_driver.hpp"
 #include "surrogate/emulator_run.hpp"
+#include "surrogate/query_parallel.hpp"
 #include "training/samplers.hpp"
 
 namespace {
 
 namespace hl = heartemu::lumped;
 namespace hs = heartemu::surrogate;
+
+/// The checkout: $HEARTEMU_SOURCE_DIR, else the one this binary was built from.
+std::string source_dir() {
+  const char* dir = std::getenv("HEARTEMU_SOURCE_DIR");
+  return dir ? std::string(dir) : std::string(HEARTEMU_SOURCE_DIR);
+}
 
 double& fom_ms() {
   static double ms = 0.0;
@@ -33,14 +49,14 @@ double& fom_ms() {
 const hs::EmulatorModel& model() {
   static const hs::EmulatorModel m = [] {
     const char* other = std::getenv("HEARTEMU_BENCHMARK_MODEL");
-    return hs::load_model(other ? std::string(other) : std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json");
+    return hs::load_model(other ? std::string(other) : source_dir() + "/models/lumped_emulator.json");
   }();
   return m;
 }
 
 void BM_lumped_fom(benchmark::State& state) {
   const hl::LumpedSetup setup =
-      hl::lumped_setup_from_file(std::string(HEARTEMU_SOURCE_DIR) + "/cases/lumped/rdq20_E.toml");
+      hl::lumped_setup_from_file(source_dir() + "/cases/lumped/rdq20_E.toml");
   hl::LumpedHeart heart = hl::build_lumped_heart(setup);
   const hl::LumpedRun first = hl::run_lumped(heart);
   std::vector<double> cycle = first.beats.final_state;
@@ -83,14 +99,14 @@ void emulator_beat(benchmark::State& state, hs::Backend backend) {
 void BM_emulator_beat(benchmark::State& state) { emulator_beat(state, hs::Backend::eigen); }
 void BM_emulator_torch(benchmark::State& state) { emulator_beat(state, hs::Backend::torch); }
 
-/// 100 Latin-hypercube points of the model's training box, as --set lists.
-std::vector<std::vector<std::string>> batch_points() {
+/// `count` Latin-hypercube points of the model's training box, as --set lists.
+std::vector<std::vector<std::string>> batch_points(std::size_t count = 100) {
   std::vector<const hs::ModelInput*> free;
   for (const auto& in : model().inputs) {
     if (in.max > in.min && in.key.find("segments") == std::string::npos) free.push_back(&in);
   }
   std::vector<std::vector<std::string>> sets;
-  for (const auto& p : heartemu::training::latin_hypercube(100, free.size(), 11, 1)) {
+  for (const auto& p : heartemu::training::latin_hypercube(count, free.size(), 11, 1)) {
     std::vector<std::string> ov;
     for (std::size_t i = 0; i < free.size(); ++i) {
       ov.push_back(free[i]->key + "=" + std::to_string(free[i]->min + p[i] * (free[i]->max - free[i]->min)));
@@ -129,6 +145,43 @@ void batch(benchmark::State& state, bool lockstep) {
   state.SetItemsProcessed(beats);
 }
 
+double& one_thread_beats_per_second() {
+  static double rate = 0.0;
+  return rate;
+}
+
+/// 1000 queries on state.range(0) threads (query_in_parallel), wall time.
+void BM_emulator_threads(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const hs::Emulator e(model());
+  static const auto sets = batch_points(1000);
+  long beats = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    hs::QueryOptions o;
+    o.record = false;
+    std::vector<std::string> errors;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const auto& r : hs::query_in_parallel(e, sets, threads, errors, o)) beats += r.beats;
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double rate = static_cast<double>(beats) / seconds;
+  if (threads == 1) one_thread_beats_per_second() = rate;
+  state.counters["beats_per_second"] = rate;
+  state.counters["beats_per_query"] = static_cast<double>(beats) / (sets.size() * state.iterations());
+  if (one_thread_beats_per_second() > 0.0) state.counters["vs_1_thread"] = rate / one_thread_beats_per_second();
+  if (fom_ms() > 0.0) state.counters["speedup_vs_fom"] = fom_ms() * 1e-3 * rate;
+  state.SetItemsProcessed(beats);
+}
+
+/// N = 1, 2, 4, ... and the hardware thread count.
+void thread_counts(benchmark::internal::Benchmark* b) {
+  const int n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int t = 1;
+  for (; t < n; t *= 2) b->Arg(t);
+  b->Arg(n);
+}
+
 void BM_emulator_batch(benchmark::State& state) { batch(state, false); }
 void BM_emulator_lockstep(benchmark::State& state) { batch(state, true); }
 
@@ -139,4 +192,5 @@ BENCHMARK(BM_emulator_beat)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_emulator_torch)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_emulator_batch)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_emulator_lockstep)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_emulator_threads)->Apply(thread_counts)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK_MAIN();
