@@ -24,6 +24,11 @@ std::vector<std::vector<double>> saltelli_points(std::size_t n, std::size_t d, s
 }
 
 namespace {
+/// First-order (Saltelli et al. 2010, Table 2 (b)) and total (Jansen, (f)) indices over `rows` of the
+/// A and B blocks. The first-order sum uses f(B) − f̄ instead of f(B): the same expectation (the
+/// mean of f(A_B^i) − f(A) is zero), without the f̄² Var(f(A_B^i) − f(A)) that an uncentred f(B)
+/// adds to its variance (a biomarker's mean is often hundreds of its standard deviations; SALib
+/// standardizes the outputs for the same reason). Test SobolIndices.UnchangedByAConstantAddedToTheOutput.
 void estimate(const std::vector<double>& f, std::size_t n, std::size_t d, const std::vector<std::size_t>& rows,
               std::vector<double>& first, std::vector<double>& total) {
   double mean = 0.0;
@@ -39,7 +44,7 @@ void estimate(const std::vector<double>& f, std::size_t n, std::size_t d, const 
     double s = 0.0, st = 0.0;
     for (std::size_t r : rows) {
       const double fa = f[r], fb = f[n + r], fab = f[(2 + i) * n + r];
-      s += fb * (fab - fa);
+      s += (fb - mean) * (fab - fa);  // centred: see below
       st += (fa - fab) * (fa - fab);
     }
     first[i] = s / rows.size() / var;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <unistd.h>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace {
@@ -245,6 +246,49 @@ TEST_F(Cli, CalibrateTheShippedModelToThePhysiologicalTargets) {
   EXPECT_EQ(parameters.find("lumped.LV_segments"), std::string::npos) << json;
   EXPECT_EQ(parameters.find("lumped.t_LA"), std::string::npos) << json;
   EXPECT_TRUE(fs::exists(out / "report.html"));
+}
+
+// `sensitivity` with the shipped model and box, as the docs give it (576 queries): the intervals of
+// the first-order indices of the biomarkers are narrow enough to read (before the estimator
+// centred its outputs they reached ±27 on EDV_RV: biomarker means are hundreds of their standard
+// deviations, surrogate/sobol_indices.cpp), and the ranking is the physics': the crossbridge
+// stiffness a_XB drives ejection (the largest total index of SV_LV, Qmax_AV and Qmax_PV), the
+// calcium sensitivity Kd0 the LV's end-systolic volume.
+TEST_F(Cli, SensitivityOfTheShippedModelGivesReadableIndicesAndThePhysicsRanking) {
+  const std::string src = std::string(HEARTEMU_SOURCE_DIR);
+  const fs::path out = dir_ / "sobol";
+  const Result r = heartemu("sensitivity " + src + "/models/lumped_emulator.json " + src +
+                            "/cases/sensitivity/lumped_emulator_sobol.toml --threads 2 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  struct Row {
+    std::string biomarker, parameter;
+    double S1, S1_low, S1_high, ST;
+  };
+  std::vector<Row> rows;
+  std::ifstream in(out / "sobol.csv");
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(line, "biomarker,parameter,S1,S1_low,S1_high,ST,ST_low,ST_high");
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<std::string> c;
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 8u) << line;
+    rows.push_back({c[0], c[1], std::stod(c[2]), std::stod(c[3]), std::stod(c[4]), std::stod(c[5])});
+  }
+  const std::vector<std::string> key = {"EDV_LV", "ESV_LV", "SV_LV", "pmax_LV", "EDV_RV", "ESV_RV",
+                                        "SV_RV",  "pmax_RV", "Qmax_AV", "Qmax_PV"};
+  std::map<std::string, const Row*> largest_total;
+  for (const Row& row : rows) {
+    if (std::find(key.begin(), key.end(), row.biomarker) == key.end()) continue;
+    EXPECT_LT(row.S1_high - row.S1_low, 1.5) << row.biomarker << " " << row.parameter;
+    const Row*& top = largest_total[row.biomarker];
+    if (!top || row.ST > top->ST) top = &row;
+  }
+  ASSERT_EQ(largest_total.size(), key.size());
+  for (const char* b : {"SV_LV", "Qmax_AV", "Qmax_PV"}) EXPECT_EQ(largest_total[b]->parameter, "lumped.rdq20.a_XB") << b;
+  EXPECT_EQ(largest_total["ESV_LV"]->parameter, "lumped.rdq20.Kd0");
 }
 
 }  // namespace

@@ -56,3 +56,31 @@ TEST(SobolIndices, AdditiveLinearFunctionHasIndicesProportionalToSquaredCoeffici
     EXPECT_NEAR(idx[i].total, c[i] * c[i] / 14.0, 0.01);
   }
 }
+
+TEST(SobolIndices, UnchangedByAConstantAddedToTheOutput) {
+  // Sobol indices are ratios of variances, so f + c has those of f. A biomarker's mean is often far
+  // above its spread over the box (Qmax_AV about 220 mL/s with a standard deviation of a few): the
+  // estimator must centre f, else f(B)·(f(A_B^i) − f(A)) carries c² times the variance of the
+  // difference (Saltelli 2010's eq. (b) as printed; SALib standardizes its outputs first). Ishigami
+  // at n = 512 with a shift of 1000 (about 270 of its standard deviations): the same indices as
+  // unshifted, and both near the exact ones.
+  const double a = 7.0, b = 0.1;
+  const std::size_t n = 512, d = 3;
+  const auto pts = heartemu::surrogate::saltelli_points(n, d);
+  std::vector<double> f, shifted;
+  for (const auto& p : pts) {
+    const double x1 = -kPi + 2 * kPi * p[0], x2 = -kPi + 2 * kPi * p[1], x3 = -kPi + 2 * kPi * p[2];
+    f.push_back(std::sin(x1) + a * std::sin(x2) * std::sin(x2) + b * std::pow(x3, 4) * std::sin(x1));
+    shifted.push_back(f.back() + 1000.0);
+  }
+  const auto plain = heartemu::surrogate::sobol_indices(f, n, d, 50, 0.95, 7);
+  const auto moved = heartemu::surrogate::sobol_indices(shifted, n, d, 50, 0.95, 7);
+  const double S[3] = {0.3139, 0.4424, 0.0};  // exact (first test)
+  for (std::size_t i = 0; i < d; ++i) {
+    EXPECT_NEAR(moved[i].first, plain[i].first, 1e-9) << "S" << i + 1;
+    EXPECT_NEAR(moved[i].total, plain[i].total, 1e-9) << "ST" << i + 1;
+    EXPECT_NEAR(moved[i].first_low, plain[i].first_low, 1e-9) << "S" << i + 1 << " interval";
+    EXPECT_NEAR(moved[i].first_high, plain[i].first_high, 1e-9) << "S" << i + 1 << " interval";
+    EXPECT_NEAR(moved[i].first, S[i], 0.06) << "S" << i + 1;
+  }
+}
