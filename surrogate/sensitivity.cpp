@@ -127,41 +127,54 @@ std::string sensitivity_json(const SensitivityResult& r) {
   return o.str();
 }
 
+namespace {
+/// The parameter keys without the dotted prefix they all share ("lumped.rdq20.Kd0", "lumped.AV_delay"
+/// -> "rdq20.Kd0", "AV_delay"): the bar charts' row labels (the page's metadata has the full keys).
+std::vector<std::string> short_names(const std::vector<std::string>& keys) {
+  std::size_t common = keys.empty() ? 0 : keys[0].size();
+  for (const auto& k : keys) {
+    std::size_t n = 0;
+    while (n < common && n < k.size() && k[n] == keys[0][n]) ++n;
+    common = n;
+  }
+  while (common > 0 && keys[0][common - 1] != '.') --common;  // at a component boundary
+  std::vector<std::string> names;
+  for (const auto& k : keys) names.push_back(k.size() > common ? k.substr(common) : k);
+  return names;
+}
+}  // namespace
+
 std::string sensitivity_html(const SensitivityResult& r, const std::string& title) {
   report::ReportPage page;
   page.title = title;
   page.subtitle = std::to_string(r.queries) + " emulator queries, " + format_number(r.wall_seconds) + " s";
+  page.biomarker_card = false;
   for (std::size_t i = 0; i < r.parameters.size(); ++i) page.metadata.push_back({"parameter " + std::to_string(i + 1), r.parameters[i]});
-  report::Section sec{"Sobol indices", "Bars: first-order S1 (left) and total ST (right, dashed) of each parameter "
-                      "(x = parameter number above); whiskers: 95 % bootstrap intervals.", {}};
+  report::Section sec{"Sobol indices",
+                      "Per biomarker: the first-order index S1 (the share of the variance due to the parameter "
+                      "alone) and the total index ST (with all its interactions) of each parameter; whiskers: "
+                      "95 % bootstrap intervals. An interval that reaches below 0 or above 1 is noise of the "
+                      "sample size (more samples in the box file narrow it).",
+                      {}, {}};
+  const std::vector<std::string> names = short_names(r.parameters);
   for (const auto& b : key_biomarkers()) {
     const auto it = r.indices.find(b);
     if (it == r.indices.end()) continue;
-    report::Plot pl;
-    pl.title = b;
-    pl.x_label = "parameter";
-    pl.y_label = "Sobol index";
-    for (std::size_t i = 0; i < it->second.size(); ++i) {
-      const auto& s = it->second[i];
-      const double x = static_cast<double>(i + 1);
-      for (int kind = 0; kind < 2; ++kind) {
-        const double v = kind == 0 ? s.first : s.total;
-        const double lo = kind == 0 ? s.first_low : s.total_low, hi = kind == 0 ? s.first_high : s.total_high;
-        const double x0 = x + (kind == 0 ? -0.35 : 0.0), x1 = x0 + 0.35;
-        report::Curve bar;
-        bar.label = (kind == 0 ? "S1 " : "ST ") + std::to_string(i + 1);
-        bar.x = {x0, x0, x1, x1};
-        bar.y = {0.0, v, v, 0.0};
-        bar.dashed = kind == 1;
-        pl.curves.push_back(bar);
-        report::Curve whisker;
-        whisker.label = "CI";
-        whisker.x = {0.5 * (x0 + x1), 0.5 * (x0 + x1)};
-        whisker.y = {lo, hi};
-        pl.curves.push_back(whisker);
-      }
+    report::BarChart chart;
+    chart.title = b;
+    chart.value_label = "Sobol index";
+    chart.categories = names;
+    report::BarSeries first{"S1 (first order)", {}, {}, {}}, total{"ST (total)", {}, {}, {}};
+    for (const auto& s : it->second) {
+      first.values.push_back(s.first);
+      first.low.push_back(s.first_low);
+      first.high.push_back(s.first_high);
+      total.values.push_back(s.total);
+      total.low.push_back(s.total_low);
+      total.high.push_back(s.total_high);
     }
-    sec.plots.push_back(pl);
+    chart.series = {first, total};
+    sec.bar_charts.push_back(chart);
   }
   page.sections.push_back(sec);
   for (const auto& [b, idx] : r.indices) {

@@ -9,6 +9,7 @@
 #include <locale>
 #include <sstream>
 
+#include "core/report/svg_bar_chart.hpp"
 #include "core/report/svg_plot.hpp"
 
 namespace heartemu::report {
@@ -217,10 +218,13 @@ void write_section(std::ostringstream& out, const Section& section) {
   out << "<section class=\"card plots\">\n";
   if (!section.heading.empty()) out << "<h2>" << escape_html(section.heading) << "</h2>\n";
   if (!section.text.empty()) out << "<p class=\"section-text\">" << escape_html(section.text) << "</p>\n";
-  if (!section.plots.empty()) {
+  if (!section.plots.empty() || !section.bar_charts.empty()) {
     out << "<div class=\"plot-grid\">\n";
     for (const Plot& plot : section.plots) {
       out << "<figure class=\"plot-cell\">\n" << render_svg(plot) << "</figure>\n";
+    }
+    for (const BarChart& chart : section.bar_charts) {
+      out << "<figure class=\"plot-cell\">\n" << render_bar_chart_svg(chart) << "</figure>\n";
     }
     out << "</div>\n";
   }
@@ -250,7 +254,7 @@ std::string render_html(const ReportPage& page) {
   out << "<body>\n<main class=\"page\">\n";
   write_header(out, page);
   write_metadata(out, page);
-  write_biomarkers(out, page);
+  if (page.biomarker_card) write_biomarkers(out, page);
   for (const Section& section : page.sections) write_section(out, section);
   write_notes(out, page);
   out << "</main>\n</body>\n</html>\n";

@@ -42,10 +42,32 @@ struct BiomarkerRow {
   std::optional<ReferenceRange> reference;
 };
 
+/// One series of a bar chart: a value per category, and optionally an interval per category.
+struct BarSeries {
+  std::string label;            ///< e.g. "S1 (first order)"
+  std::vector<double> values;   ///< one per category
+  std::vector<double> low;      ///< interval ends per category (both empty: no intervals)
+  std::vector<double> high;
+};
+
+/// A grouped horizontal bar chart: a group of bars per category (one bar per series), each with
+/// its interval drawn as a whisker (svg_bar_chart.hpp).
+struct BarChart {
+  std::string title;
+  std::string value_label;              ///< the value axis, e.g. "Sobol index"
+  std::vector<std::string> categories;  ///< e.g. the parameters
+  std::vector<BarSeries> series;
+  /// The value axis covers the values and intervals, at least [axis_low, axis_high], and at most
+  /// [clip_low, clip_high]: an interval beyond is cut at the frame and marked with an arrow.
+  double axis_low = 0.0, axis_high = 1.0;
+  double clip_low = -1.0, clip_high = 2.0;
+};
+
 struct Section {
   std::string heading;
   std::string text;  ///< optional paragraph (plain text, escaped on output)
   std::vector<Plot> plots;
+  std::vector<BarChart> bar_charts = {};  ///< after the plots, in the same grid
 };
 
 struct ReportPage {
@@ -53,6 +75,7 @@ struct ReportPage {
   std::string subtitle;
   std::vector<std::pair<std::string, std::string>> metadata;  ///< run facts, shown as a table
   std::vector<BiomarkerRow> biomarkers;
+  bool biomarker_card = true;  ///< false: no biomarker card (a page that computes none, e.g. Sobol indices)
   std::vector<Section> sections;
   std::vector<std::string> notes;  ///< warnings or remarks shown at the end
 };
