@@ -1,6 +1,9 @@
 #include "apps/emulator_commands.hpp"
 #include "apps/guarded.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <chrono>
 #include <exception>
 #include <filesystem>
@@ -12,6 +15,7 @@
 #include "core/errors.hpp"
 #include "core/hemodynamic_biomarkers.hpp"
 #include "core/io/run_writer.hpp"
+#include "core/report/html_report.hpp"
 #include "core/output_files.hpp"
 #include "core/text_file.hpp"
 #include "core/text_format.hpp"
@@ -214,6 +218,67 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
   });
 }
 
+namespace {
+/// A target as the report's reference range: the range, or value ± tolerance.
+report::ReferenceRange target_range(const surrogate::BiomarkerTarget& t, const std::string& file) {
+  if (t.is_range) return {t.min, t.max, format_number(t.min) + " to " + format_number(t.max), "target (" + file + ")"};
+  return {t.value - t.tolerance, t.value + t.tolerance, format_number(t.value) + " ± " + format_number(t.tolerance),
+          "target (" + file + ")"};
+}
+
+/// Turns the query page of the best point into the calibration's page: its title, the misfit and
+/// the starts in the metadata, the targets as the reference ranges of their biomarkers (the seed's
+/// ranges stay on the others), and a table of the targets: achieved, misfit and, with the FOM's
+/// biomarkers (--verify), the FOM's value and misfit.
+void calibration_page(report::ReportPage& page, const CalibrateCommandOptions& o, const surrogate::CalibrationResult& r,
+                      const surrogate::CalibrationSpec& spec, const std::map<std::string, double>& emulator,
+                      const std::map<std::string, double>* fom) {
+  const std::string file = std::filesystem::path(o.targets).filename().string();
+  page.title = "heartemu calibrate — " + std::filesystem::path(o.model).filename().string() + " to " + file;
+  page.subtitle = "misfit " + format_number(r.misfit) + " after " + std::to_string(r.evaluations) + " emulator queries (" +
+                  format_number(r.wall_seconds) + " s)" + (fom ? "; verified by one FOM run" : "");
+  if (page.metadata.empty() || page.metadata.front().first != "targets") {
+    std::string starts;
+    for (double m : r.start_misfits) starts += (starts.empty() ? "" : ", ") + format_number(m);
+    page.metadata.insert(page.metadata.begin(), {{"targets", o.targets}, {"misfit", format_number(r.misfit)},
+                                                 {"best misfit per start", starts}});
+  }
+  for (auto& row : page.biomarkers) {
+    for (const auto& t : spec.targets) {
+      if (t.name == row.name) row.reference = target_range(t, file);
+    }
+  }
+  std::vector<std::string> header = {"target", "range", "emulator", "misfit"};
+  if (fom) header.insert(header.end(), {"FOM", "FOM misfit", "emulator − FOM [%]"});
+  report::Table table{header, {}};
+  auto at = [](const std::map<std::string, double>& m, const std::string& k) {
+    const auto it = m.find(k);
+    return it == m.end() ? std::nan("") : it->second;
+  };
+  for (const auto& t : spec.targets) {
+    const double e = at(emulator, t.name);
+    std::vector<std::string> row = {t.name, target_range(t, file).text, format_number(e), format_number(t.misfit(e))};
+    if (fom) {
+      const double f = at(*fom, t.name);
+      row.insert(row.end(), {format_number(f), format_number(t.misfit(f)), format_number(100.0 * (e - f) / f)});
+    }
+    table.rows.push_back(row);
+  }
+  report::Section targets{"Calibration targets",
+                          "Misfit per target: ((b − value)/tolerance)² for a value, 0 inside a range and ((b − bound)/(max − "
+                          "min))² outside (docs/emulators.md §4); the calibration minimizes their sum.",
+                          {}};
+  targets.tables.push_back(table);
+  auto existing = std::find_if(page.sections.begin(), page.sections.end(),
+                               [](const report::Section& sec) { return sec.heading == "Calibration targets"; });
+  if (existing != page.sections.end()) {
+    *existing = targets;
+  } else {
+    page.sections.insert(page.sections.begin(), targets);
+  }
+}
+}  // namespace
+
 int emulator_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std::ostream& err) {
   return guarded(err, [&]() {
     const surrogate::Emulator emulator(surrogate::load_model(o.model));
@@ -224,7 +289,9 @@ int emulator_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std:
     const std::string dir = default_out(o.out_dir, "calibrate", o.targets);
     // The emulator's run at the best parameters (output contract), and calibration.json.
     const surrogate::QueryResult q = emulator.query(r.overrides);
-    write_run_output(dir, surrogate::query_run_output(emulator, q, o.model));
+    RunOutput run = surrogate::query_run_output(emulator, q, o.model);
+    calibration_page(run.report, o, r, spec, q.biomarkers, nullptr);
+    write_run_output(dir, run);
     std::ostringstream j;
     j << "{\n  \"misfit\": " << format_number_exact(r.misfit) << ",\n  \"evaluations\": " << r.evaluations
       << ",\n  \"wall_seconds\": " << format_number_exact(r.wall_seconds) << ",\n  \"parameters\": {";
@@ -274,6 +341,9 @@ int emulator_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std:
           first = false;
         }
         j << "}";
+        // The page again, with the FOM's biomarkers beside the emulator's.
+        calibration_page(run.report, o, r, spec, q.biomarkers, &p.b.biomarkers);
+        write_file_atomic(dir + "/report.html", report::render_html(run.report));
         if (!o.quiet) out << "verify: " << surrogate::summary_line(cmp) << " (" << dir << "/verify/compare.json)\n";
       }
     }

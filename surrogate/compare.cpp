@@ -269,6 +269,9 @@ std::string comparison_html(const Comparison& c, const std::string& title) {
   for (std::size_t i = 0; i < c.pairs.size() && i < 20; ++i) {
     page.metadata.push_back({"pair " + std::to_string(i + 1), c.pairs[i].a.label + "  vs  " + c.pairs[i].b.label});
   }
+  if (c.pairs.size() > 20) {
+    page.metadata.push_back({"pairs 21-" + std::to_string(c.pairs.size()), "not listed here (" + std::to_string(c.pairs.size() - 20) + " more)"});
+  }
   for (const auto& label : c.left_out) {
     page.metadata.push_back({"left out", label + " (the FOM did not reach a limit cycle)"});
   }
@@ -278,21 +281,46 @@ std::string comparison_html(const Comparison& c, const std::string& title) {
   for (const auto& label : c.candidate_not_periodic) {
     page.metadata.push_back({"not periodic", label + " (no limit cycle within circulation.max_beats)"});
   }
-  // Biomarker table: value = max relative error [%]; the notes list the rest.
-  for (const auto& [k, s] : c.biomarkers) {
-    report::BiomarkerRow row;
-    row.name = k + " max rel. error";
-    row.unit = "%";
-    row.value = 100.0 * s.max_rel;
-    page.biomarkers.push_back(row);
+  // The errors: a bar chart of the key biomarkers' and the traces' relative errors, then a table of
+  // every biomarker (no reference ranges: this page has no biomarker card).
+  page.biomarker_card = false;
+  report::Section errors{"Errors",
+                         "Relative errors |A − B| / |B| over the pairs, in %: mean and maximum. The emulator issue's "
+                         "limits: 2 % on EDV, ESV, SV and pmax of both ventricles, 5 % on Qmax_AV and Qmax_PV.",
+                         {}};
+  report::BarChart key{"Key biomarkers", "relative error [%]", {}, {}};
+  report::BarSeries mean{"mean", {}, {}, {}}, max{"max", {}, {}, {}};
+  for (const auto& k : key_biomarkers()) {
+    const auto it = c.biomarkers.find(k);
+    if (it == c.biomarkers.end()) continue;
+    key.categories.push_back(k);
+    mean.values.push_back(100.0 * it->second.mean_rel);
+    max.values.push_back(100.0 * it->second.max_rel);
   }
+  key.series = {mean, max};
+  key.axis_high = 2.0;
+  key.clip_low = 0.0;
+  key.clip_high = 1e300;
+  if (!key.categories.empty()) errors.bar_charts.push_back(key);
+  report::BarChart traces{"Traces (relative L2)", "relative L2 error [%]", {}, {}};
+  report::BarSeries tmean{"mean", {}, {}, {}}, tmax{"max", {}, {}, {}};
   for (const auto& [k, s] : c.traces) {
-    report::BiomarkerRow row;
-    row.name = "trace " + k + " max rel. L2";
-    row.unit = "%";
-    row.value = 100.0 * s.max_rel;
-    page.biomarkers.push_back(row);
+    traces.categories.push_back(k);
+    tmean.values.push_back(100.0 * s.mean_rel);
+    tmax.values.push_back(100.0 * s.max_rel);
   }
+  traces.series = {tmean, tmax};
+  traces.axis_high = 2.0;
+  traces.clip_low = 0.0;
+  traces.clip_high = 1e300;
+  if (!traces.categories.empty()) errors.bar_charts.push_back(traces);
+  report::Table table{{"biomarker", "mean abs", "max abs", "mean rel [%]", "max rel [%]"}, {}};
+  for (const auto& [k, s] : c.biomarkers) {
+    table.rows.push_back({k, format_number(s.mean_abs), format_number(s.max_abs), format_number(100 * s.mean_rel),
+                          format_number(100 * s.max_rel)});
+  }
+  errors.tables.push_back(table);
+  page.sections.push_back(errors);
   report::Section loops{"Pressure-volume loops", "Solid: A; dashed: B (first pairs).", {}};
   for (const char* X : {"LV", "RV"}) {
     report::Plot pl;
@@ -316,10 +344,6 @@ std::string comparison_html(const Comparison& c, const std::string& title) {
     if (!pl.curves.empty()) loops.plots.push_back(pl);
   }
   if (!loops.plots.empty()) page.sections.push_back(loops);
-  for (const auto& [k, s] : c.biomarkers) {
-    page.notes.push_back(k + ": mean abs " + format_number(s.mean_abs) + ", max abs " + format_number(s.max_abs) +
-                         ", mean rel " + format_number(100 * s.mean_rel) + " %, max rel " + format_number(100 * s.max_rel) + " %");
-  }
   return report::render_html(page);
 }
 

@@ -55,6 +55,9 @@ th.bar { font-weight: 400; color: var(--muted); font-size: 12px; }
 td.bar svg { display: inline-block; vertical-align: middle; }
 .interval { color: var(--muted); font-size: 13px; }
 th.value { text-align: right; }
+table.data { margin-top: 14px; }
+table.data td.value { font-weight: 400; }
+table.data td:first-child { font-family: ui-monospace, "SFMono-Regular", Menlo, Consolas, "Liberation Mono", monospace; font-size: 13.5px; }
 td.status { text-align: center; white-space: nowrap; font-weight: 600; width: 8.5em; }
 th.status { text-align: center; }
 td.status.in-range { background: var(--ok-bg); color: var(--ok-fg); }
@@ -214,6 +217,28 @@ void write_biomarkers(std::ostringstream& out, const ReportPage& page) {
   out << "</tbody>\n</table>\n</section>\n";
 }
 
+/// Whether a cell reads as a number ("1.23", "-4e-05", "n/a"): right-aligned.
+bool numeric_cell(const std::string& text) {
+  if (text == "n/a") return true;
+  if (text.empty()) return false;
+  return text.find_first_not_of("0123456789.-+eE %") == std::string::npos &&
+         text.find_first_of("0123456789") != std::string::npos;
+}
+
+void write_table(std::ostringstream& out, const Table& table) {
+  out << "<table class=\"data\">\n<thead><tr>";
+  for (const std::string& h : table.header) out << "<th>" << escape_html(h) << "</th>";
+  out << "</tr></thead>\n<tbody>\n";
+  for (const auto& row : table.rows) {
+    out << "<tr>";
+    for (const std::string& cell : row) {
+      out << (numeric_cell(cell) ? "<td class=\"value\">" : "<td>") << escape_html(cell) << "</td>";
+    }
+    out << "</tr>\n";
+  }
+  out << "</tbody>\n</table>\n";
+}
+
 void write_section(std::ostringstream& out, const Section& section) {
   out << "<section class=\"card plots\">\n";
   if (!section.heading.empty()) out << "<h2>" << escape_html(section.heading) << "</h2>\n";
@@ -228,6 +253,7 @@ void write_section(std::ostringstream& out, const Section& section) {
     }
     out << "</div>\n";
   }
+  for (const Table& table : section.tables) write_table(out, table);
   out << "</section>\n";
 }
 

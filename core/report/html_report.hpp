@@ -63,11 +63,18 @@ struct BarChart {
   double clip_low = -1.0, clip_high = 2.0;
 };
 
+/// A plain table of text cells (escaped on output); numeric-looking cells are right-aligned.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
 struct Section {
   std::string heading;
   std::string text;  ///< optional paragraph (plain text, escaped on output)
   std::vector<Plot> plots;
   std::vector<BarChart> bar_charts = {};  ///< after the plots, in the same grid
+  std::vector<Table> tables = {};         ///< after the grid
 };
 
 struct ReportPage {

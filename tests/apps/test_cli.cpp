@@ -245,7 +245,12 @@ TEST_F(Cli, CalibrateTheShippedModelToThePhysiologicalTargets) {
   EXPECT_NE(parameters.find("lumped.rdq20.Koff"), std::string::npos) << json;
   EXPECT_EQ(parameters.find("lumped.LV_segments"), std::string::npos) << json;
   EXPECT_EQ(parameters.find("lumped.t_LA"), std::string::npos) << json;
-  EXPECT_TRUE(fs::exists(out / "report.html"));
+  // The page is the calibration's: its title, the targets' table, the targets as reference ranges.
+  const std::string page = slurp((out / "report.html").string());
+  EXPECT_NE(page.find("heartemu calibrate"), std::string::npos);
+  EXPECT_NE(page.find("Calibration targets"), std::string::npos);
+  EXPECT_NE(page.find("target (physiological.toml)"), std::string::npos);
+  EXPECT_NE(page.find("<td>EDV_LV</td><td>126 to 208</td>"), std::string::npos);
 }
 
 // `sensitivity` with the shipped model and box, as the docs give it (576 queries): the intervals of

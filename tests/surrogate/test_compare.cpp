@@ -51,6 +51,13 @@ TEST(Compare, RelativeErrorsOfKnownOffsets) {
   EXPECT_DOUBLE_EQ(c.biomarkers.at("SV_LV").max_rel, 0.025);
   EXPECT_DOUBLE_EQ(c.biomarkers.at("SV_LV").mean_rel, (0.025 + 0.0125) / 2);
   EXPECT_DOUBLE_EQ(c.biomarkers.at("SV_LV").max_abs, 2.0);
+  // The page: the key biomarkers' mean and max relative errors in % as bars, every biomarker in
+  // the table, no biomarker card (its reference ranges do not apply to errors).
+  const std::string html = comparison_html(c, "offsets");
+  EXPECT_NE(html.find("data-series=\"mean\" data-category=\"SV_LV\" data-value=\"1.875\""), std::string::npos);
+  EXPECT_NE(html.find("data-series=\"max\" data-category=\"SV_LV\" data-value=\"2.500\""), std::string::npos);
+  EXPECT_NE(html.find("<td>SV_LV</td>"), std::string::npos);
+  EXPECT_EQ(html.find("id=\"biomarkers\""), std::string::npos);
 }
 
 // A pair whose emulator extrapolated is counted in the errors and named, and the errors without it
