@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -25,6 +26,7 @@ SensitivitySpec parse_sensitivity_spec(const std::string& text, const std::strin
     throw InputError(label + ": " + std::string(e.description()));
   }
   SensitivitySpec s;
+  s.label = label;
   s.samples = static_cast<std::size_t>(tbl["design"]["samples"].value_or<long long>(128));
   s.bootstrap = tbl["design"]["bootstrap"].value_or(s.bootstrap);
   s.seed = tbl["design"]["seed"].value_or<long long>(1);
@@ -60,11 +62,48 @@ SensitivitySpec load_sensitivity_spec(const std::string& path) {
   return parse_sensitivity_spec(read_text_file(path), path);
 }
 
+std::vector<std::string> extrapolation_warnings(const EmulatorModel& model, const SensitivitySpec& spec) {
+  std::vector<std::string> warnings;
+  auto range_of = [&](const std::string& key) -> const ModelInput* {
+    for (const auto& in : model.inputs) {
+      if (in.key == key && in.max > in.min) return &in;
+    }
+    return nullptr;
+  };
+  const auto beyond = [](double v, const ModelInput& in) {
+    const double slack = 1e-9 * (in.max - in.min);
+    return v < in.min - slack || v > in.max + slack;
+  };
+  for (const auto& p : spec.parameters) {
+    const ModelInput* in = range_of(p.key);
+    if (in && (beyond(p.min, *in) || beyond(p.max, *in))) {
+      warnings.push_back(p.key + ": the box [" + format_number(p.min) + ", " + format_number(p.max) +
+                         "] reaches beyond the training range [" + format_number(in->min) + ", " + format_number(in->max) +
+                         "]: the emulator extrapolates there");
+    }
+  }
+  for (const auto& f : spec.fixed) {
+    const auto eq = f.find('=');
+    const ModelInput* in = eq == std::string::npos ? nullptr : range_of(f.substr(0, eq));
+    if (!in) continue;
+    char* end = nullptr;
+    const std::string text = f.substr(eq + 1);
+    const double v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() && beyond(v, *in)) {
+      warnings.push_back(f.substr(0, eq) + ": the fixed value " + text + " is outside the training range [" +
+                         format_number(in->min) + ", " + format_number(in->max) + "]: the emulator extrapolates");
+    }
+  }
+  return warnings;
+}
+
 SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpec& spec, std::ostream& progress,
                                   int threads) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t d = spec.parameters.size(), n = spec.samples;
   SensitivityResult r;
+  r.warnings = extrapolation_warnings(emulator.model(), spec);
+  for (const auto& w : r.warnings) progress << "sensitivity: warning: " << w << "\n";
   for (const auto& p : spec.parameters) r.parameters.push_back(p.key);
   const auto pts = saltelli_points(n, d);
   std::map<std::string, std::vector<double>> values;
@@ -89,7 +128,12 @@ SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpe
     std::vector<std::string> errors;
     QueryOptions options;
     options.case_text = false;
-    const std::vector<QueryResult> results = query_in_parallel(emulator, chunk, threads, errors, options);
+    std::vector<QueryResult> results;
+    try {
+      results = query_in_parallel(emulator, chunk, threads, errors, options);
+    } catch (const InputError& e) {  // a bad key or value of the box: say which file
+      throw InputError((spec.label.empty() ? std::string("sensitivity") : spec.label) + ": " + e.what());
+    }
     for (std::size_t k = 0; k < results.size(); ++k) {
       if (!errors[k].empty()) throw SolverError("sensitivity: query " + std::to_string(begin + k + 1) + ": " + errors[k]);
       for (const auto& [name, v] : results[k].biomarkers) values[name].push_back(v);
@@ -109,7 +153,9 @@ std::string sensitivity_json(const SensitivityResult& r) {
   o << "{\n  \"parameters\": [";
   for (std::size_t i = 0; i < r.parameters.size(); ++i) o << (i ? ", " : "") << quote_string(r.parameters[i]);
   o << "],\n  \"queries\": " << r.queries << ",\n  \"wall_seconds\": " << format_number_exact(r.wall_seconds)
-    << ",\n  \"indices\": {";
+    << ",\n  \"warnings\": [";
+  for (std::size_t i = 0; i < r.warnings.size(); ++i) o << (i ? ", " : "") << quote_string(r.warnings[i]);
+  o << "],\n  \"indices\": {";
   bool first = true;
   for (const auto& [b, idx] : r.indices) {
     o << (first ? "\n" : ",\n") << "    " << quote_string(b) << ": {";
@@ -177,6 +223,7 @@ std::string sensitivity_html(const SensitivityResult& r, const std::string& titl
     sec.bar_charts.push_back(chart);
   }
   page.sections.push_back(sec);
+  for (const auto& w : r.warnings) page.notes.push_back("warning: " + w);
   for (const auto& [b, idx] : r.indices) {
     std::string line = b + ":";
     for (std::size_t i = 0; i < idx.size(); ++i) {

@@ -296,4 +296,30 @@ TEST_F(Cli, SensitivityOfTheShippedModelGivesReadableIndicesAndThePhysicsRanking
   EXPECT_EQ(largest_total["ESV_LV"]->parameter, "lumped.rdq20.Kd0");
 }
 
+// A box beyond the training range is run with a warning (stderr, sobol.json, the page's notes); a
+// bad key in the box is an input error (status 2) that names the box file.
+TEST_F(Cli, SensitivityWarnsWhereTheBoxLeavesTheTrainingRangeAndNamesABadBox) {
+  const std::string model = std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json";
+  const std::string wide = write_case("wide.toml", "[design]\nsamples = 8\nbootstrap = 10\n[[parameters]]\n"
+                                                   "key = \"lumped.rdq20.Koff\"\nmin = 2.0\nmax = 4.0\n");
+  const Result r = heartemu("sensitivity " + model + " " + wide + " --threads 2 --out " + (dir_ / "wide").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("lumped.rdq20.Koff: the box [2, 4] reaches beyond the training range [3.1645, 5.0561]"),
+            std::string::npos) << r.err;
+  EXPECT_NE(slurp((dir_ / "wide" / "sobol.json").string()).find("\"warnings\": [\"lumped.rdq20.Koff: the box"),
+            std::string::npos);
+  EXPECT_NE(slurp((dir_ / "wide" / "report.html").string()).find("warning: lumped.rdq20.Koff"), std::string::npos);
+  const std::string inside = write_case("inside.toml", "[design]\nsamples = 8\nbootstrap = 10\n[[parameters]]\n"
+                                                       "key = \"lumped.rdq20.Koff\"\nmin = 3.5\nmax = 4.5\n");
+  const Result q = heartemu("sensitivity " + model + " " + inside + " --threads 2 --out " + (dir_ / "inside").string());
+  ASSERT_EQ(q.status, 0) << q.err;
+  EXPECT_EQ(q.err.find("warning"), std::string::npos) << q.err;
+  const std::string bad = write_case("bad.toml", "[design]\nsamples = 8\n[[parameters]]\n"
+                                                 "key = \"lumped.rdq20.Kofff\"\nmin = 3.5\nmax = 4.5\n");
+  const Result e = heartemu("sensitivity " + model + " " + bad + " --out " + (dir_ / "bad").string());
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find(bad + ": "), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("did you mean \"lumped.rdq20.Koff\""), std::string::npos) << e.err;
+}
+
 }  // namespace
