@@ -371,6 +371,8 @@ int emulator_sensitivity(const SensitivityCommandOptions& o, std::ostream& out, 
     const surrogate::Emulator emulator(surrogate::load_model(o.model));
     surrogate::SensitivitySpec spec = surrogate::load_sensitivity_spec(o.design);
     if (o.bootstrap >= 0) spec.bootstrap = o.bootstrap;
+    // Warnings before the queries, also with --quiet (as query's).
+    for (const auto& w : surrogate::extrapolation_warnings(emulator.model(), spec)) err << "heartemu: warning: " << w << "\n";
     std::ostringstream quiet;
     const auto r = surrogate::run_sensitivity(emulator, spec, o.quiet ? static_cast<std::ostream&>(quiet) : err, o.threads);
     const std::string dir = default_out(o.out_dir, "sensitivity", o.design);

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   query_cmd->add_option("--threads", query_opt.threads, "Threads for --samples (default 0: every hardware thread)")->check(CLI::NonNegativeNumber);
   query_cmd->add_flag("--no-cycle-extrapolation", query_opt.no_cycle_extrapolation,
                       "Run every beat to the limit cycle, without the jump along its slowest mode (as the FOM)");
-  query_cmd->add_flag("--quiet,-q", query_opt.quiet, "Print nothing on success");
+  query_cmd->add_flag("--quiet,-q", query_opt.quiet, "Print nothing on success but warnings (stderr)");
   app::CalibrateCommandOptions calibrate_opt;
   auto* calibrate_cmd = cli.add_subcommand("calibrate", "Fit emulator inputs to biomarker targets (Nelder-Mead, multi-start)");
   calibrate_cmd->add_option("model", calibrate_opt.model, "Model file")->required();
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   sensitivity_cmd->add_option("--bootstrap", sensitivity_opt.bootstrap, "Bootstrap resamples (default: the design's, 200)");
   sensitivity_cmd->add_option("--threads", sensitivity_opt.threads, "Threads (default 0: every hardware thread)")
       ->check(CLI::NonNegativeNumber);
-  sensitivity_cmd->add_flag("--quiet,-q", sensitivity_opt.quiet, "Print nothing on success");
+  sensitivity_cmd->add_flag("--quiet,-q", sensitivity_opt.quiet, "Print nothing on success but warnings (stderr)");
   app::CompareCommandOptions compare_opt;
   auto* compare_cmd = cli.add_subcommand("compare", "Errors of run A against run B, or of a model against a dataset");
   compare_cmd->add_option("a", compare_opt.a, "Run folder, or model file")->required();

@@ -102,8 +102,7 @@ SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpe
   const auto start = std::chrono::steady_clock::now();
   const std::size_t d = spec.parameters.size(), n = spec.samples;
   SensitivityResult r;
-  r.warnings = extrapolation_warnings(emulator.model(), spec);
-  for (const auto& w : r.warnings) progress << "sensitivity: warning: " << w << "\n";
+  r.warnings = extrapolation_warnings(emulator.model(), spec);  // (the command prints them)
   for (const auto& p : spec.parameters) r.parameters.push_back(p.key);
   const auto pts = saltelli_points(n, d);
   std::map<std::string, std::vector<double>> values;

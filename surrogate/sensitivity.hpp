@@ -48,7 +48,7 @@ struct SensitivityResult {
 /// input with its key ("KEY: the box [a, b] reaches beyond the training range [c, d]: ...").
 std::vector<std::string> extrapolation_warnings(const EmulatorModel& model, const SensitivitySpec& spec);
 
-/// The queries run on `threads` threads (query_parallel.hpp; 0: every hardware thread); the indices
+/// The result's warnings are extrapolation_warnings (not printed here). The queries run on `threads` threads (query_parallel.hpp; 0: every hardware thread); the indices
 /// do not depend on it beyond the lockstep Newton tolerance.
 SensitivityResult run_sensitivity(const Emulator& emulator, const SensitivitySpec& spec, std::ostream& progress,
                                   int threads = 1);

@@ -296,15 +296,15 @@ TEST_F(Cli, SensitivityOfTheShippedModelGivesReadableIndicesAndThePhysicsRanking
   EXPECT_EQ(largest_total["ESV_LV"]->parameter, "lumped.rdq20.Kd0");
 }
 
-// A box beyond the training range is run with a warning (stderr, sobol.json, the page's notes); a
+// A box beyond the training range is run with a warning (stderr, also with -q; sobol.json; the page's notes); a
 // bad key in the box is an input error (status 2) that names the box file.
 TEST_F(Cli, SensitivityWarnsWhereTheBoxLeavesTheTrainingRangeAndNamesABadBox) {
   const std::string model = std::string(HEARTEMU_SOURCE_DIR) + "/models/lumped_emulator.json";
   const std::string wide = write_case("wide.toml", "[design]\nsamples = 8\nbootstrap = 10\n[[parameters]]\n"
                                                    "key = \"lumped.rdq20.Koff\"\nmin = 2.0\nmax = 4.0\n");
-  const Result r = heartemu("sensitivity " + model + " " + wide + " --threads 2 --out " + (dir_ / "wide").string());
+  const Result r = heartemu("sensitivity " + model + " " + wide + " --threads 2 -q --out " + (dir_ / "wide").string());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("lumped.rdq20.Koff: the box [2, 4] reaches beyond the training range [3.1645, 5.0561]"),
+  EXPECT_NE(r.err.find("heartemu: warning: lumped.rdq20.Koff: the box [2, 4] reaches beyond the training range [3.1645, 5.0561]"),
             std::string::npos) << r.err;
   EXPECT_NE(slurp((dir_ / "wide" / "sobol.json").string()).find("\"warnings\": [\"lumped.rdq20.Koff: the box"),
             std::string::npos);
