@@ -219,6 +219,9 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
 }
 
 namespace {
+/// A number for a report table: "n/a" where it is not finite (a biomarker the run lacks, a zero divisor).
+std::string table_cell(double v) { return std::isfinite(v) ? format_number(v) : "n/a"; }
+
 /// A target as the report's reference range: the range, or value ± tolerance.
 report::ReferenceRange target_range(const surrogate::BiomarkerTarget& t, const std::string& file) {
   if (t.is_range) return {t.min, t.max, format_number(t.min) + " to " + format_number(t.max), "target (" + file + ")"};
@@ -257,10 +260,10 @@ void calibration_page(report::ReportPage& page, const CalibrateCommandOptions& o
   };
   for (const auto& t : spec.targets) {
     const double e = at(emulator, t.name);
-    std::vector<std::string> row = {t.name, target_range(t, file).text, format_number(e), format_number(t.misfit(e))};
+    std::vector<std::string> row = {t.name, target_range(t, file).text, table_cell(e), table_cell(t.misfit(e))};
     if (fom) {
       const double f = at(*fom, t.name);
-      row.insert(row.end(), {format_number(f), format_number(t.misfit(f)), format_number(100.0 * (e - f) / f)});
+      row.insert(row.end(), {table_cell(f), table_cell(t.misfit(f)), table_cell(100.0 * (e - f) / f)});
     }
     table.rows.push_back(row);
   }

@@ -316,8 +316,8 @@ std::string comparison_html(const Comparison& c, const std::string& title) {
   if (!traces.categories.empty()) errors.bar_charts.push_back(traces);
   report::Table table{{"biomarker", "mean abs", "max abs", "mean rel [%]", "max rel [%]"}, {}};
   for (const auto& [k, s] : c.biomarkers) {
-    table.rows.push_back({k, format_number(s.mean_abs), format_number(s.max_abs), format_number(100 * s.mean_rel),
-                          format_number(100 * s.max_rel)});
+    auto cell = [](double v) { return std::isfinite(v) ? format_number(v) : std::string("n/a"); };
+    table.rows.push_back({k, cell(s.mean_abs), cell(s.max_abs), cell(100 * s.mean_rel), cell(100 * s.max_rel)});
   }
   errors.tables.push_back(table);
   page.sections.push_back(errors);
