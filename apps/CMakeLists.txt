@@ -27,4 +27,4 @@ add_executable(heartemu heartemu.cpp)
 target_link_libraries(heartemu PRIVATE heartemu_app_lib heartemu::cli11)
 # `train` and `query --backend torch` load the torch module (surrogate/torch_plugin.hpp) at run time:
 # build it with the command (scripts/run_default.sh builds this target only).
-add_dependencies(heartemu heartemu_torch_plugin)
+add_dependencies(heartemu heartemu_torch_plugin heartemu_gmsh_module)

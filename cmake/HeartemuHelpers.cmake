@@ -18,6 +18,10 @@ function(heartemu_add_gtest name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LINKS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LINKS} GTest::gtest GTest::gtest_main)
+  # The gmsh module (fom/mesh/gmsh_module.hpp) is loaded at run time by whatever generates a mesh.
+  if(TARGET heartemu_gmsh_module)
+    add_dependencies(${name} heartemu_gmsh_module)
+  endif()
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_compile_definitions(${name} PRIVATE
     HEARTEMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HEARTEMU_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -322,4 +322,27 @@ TEST_F(Cli, SensitivityWarnsWhereTheBoxLeavesTheTrainingRangeAndNamesABadBox) {
   EXPECT_NE(e.err.find("did you mean \"lumped.rdq20.Koff\""), std::string::npos) << e.err;
 }
 
+// gmsh and OpenCASCADE are a module loaded by mesh generation alone (fom/mesh/gmsh_module.hpp):
+// other commands start without them (0.30 -> 0.06 s for `case keys`, 2026-12-25). The dynamic
+// loader's own log (LD_DEBUG=files) names every library it opens.
+TEST_F(Cli, CommandsThatMakeNoMeshDoNotLoadGmsh) {
+  const std::string log = (dir_ / "ld.txt").string();
+  const std::string keys = "env LD_DEBUG=files " + std::string(HEARTEMU_BINARY) + " case keys circulation.T_HB >/dev/null 2>" + log;
+  ASSERT_EQ(std::system(keys.c_str()), 0);
+  const std::string opened = slurp(log);
+  EXPECT_NE(opened.find("libpetsc"), std::string::npos) << "the log names the libraries it opens";
+  EXPECT_EQ(opened.find("libgmsh"), std::string::npos);
+  EXPECT_EQ(opened.find("heartemu_gmsh_module"), std::string::npos);
+  // A mesh is generated through the module.
+  const std::string mesh = write_case("lv.toml", "kind = \"mesh\"\n[mesh]\nkind = \"land_lv\"\nh = 3.0\n");
+  const std::string generate = "env LD_DEBUG=files " + std::string(HEARTEMU_BINARY) + " mesh generate " + mesh +
+                               " --out " + (dir_ / "mesh").string() + " -q >/dev/null 2>" + log;
+  const int status = std::system(generate.c_str());
+  if (status == 0) {
+    EXPECT_NE(slurp(log).find("libheartemu_gmsh_module.so"), std::string::npos);
+  } else {
+    ADD_FAILURE() << "mesh generate failed: " << slurp(log).substr(0, 2000);
+  }
+}
+
 }  // namespace
