@@ -219,9 +219,6 @@ int emulator_query(const QueryCommandOptions& o, std::ostream& out, std::ostream
 }
 
 namespace {
-/// A number for a report table: "n/a" where it is not finite (a biomarker the run lacks, a zero divisor).
-std::string table_cell(double v) { return std::isfinite(v) ? format_number(v) : "n/a"; }
-
 /// A target as the report's reference range: the range, or value ± tolerance.
 report::ReferenceRange target_range(const surrogate::BiomarkerTarget& t, const std::string& file) {
   if (t.is_range) return {t.min, t.max, format_number(t.min) + " to " + format_number(t.max), "target (" + file + ")"};
@@ -229,23 +226,21 @@ report::ReferenceRange target_range(const surrogate::BiomarkerTarget& t, const s
           "target (" + file + ")"};
 }
 
-/// Turns the query page of the best point into the calibration's page: its title, the misfit and
-/// the starts in the metadata, the targets as the reference ranges of their biomarkers (the seed's
+/// The calibration's page from the query page of the best point: its title, the misfit and the
+/// starts in the metadata, the targets as the reference ranges of their biomarkers (the seed's
 /// ranges stay on the others), and a table of the targets: achieved, misfit and, with the FOM's
 /// biomarkers (--verify), the FOM's value and misfit.
-void calibration_page(report::ReportPage& page, const CalibrateCommandOptions& o, const surrogate::CalibrationResult& r,
-                      const surrogate::CalibrationSpec& spec, const std::map<std::string, double>& emulator,
-                      const std::map<std::string, double>* fom) {
+report::ReportPage calibration_page(report::ReportPage page, const CalibrateCommandOptions& o,
+                                    const surrogate::CalibrationResult& r, const surrogate::CalibrationSpec& spec,
+                                    const std::map<std::string, double>& emulator, const std::map<std::string, double>* fom) {
   const std::string file = std::filesystem::path(o.targets).filename().string();
   page.title = "heartemu calibrate — " + std::filesystem::path(o.model).filename().string() + " to " + file;
   page.subtitle = "misfit " + format_number(r.misfit) + " after " + std::to_string(r.evaluations) + " emulator queries (" +
                   format_number(r.wall_seconds) + " s)" + (fom ? "; verified by one FOM run" : "");
-  if (page.metadata.empty() || page.metadata.front().first != "targets") {
-    std::string starts;
-    for (double m : r.start_misfits) starts += (starts.empty() ? "" : ", ") + format_number(m);
-    page.metadata.insert(page.metadata.begin(), {{"targets", o.targets}, {"misfit", format_number(r.misfit)},
-                                                 {"best misfit per start", starts}});
-  }
+  std::string starts;
+  for (double m : r.start_misfits) starts += (starts.empty() ? "" : ", ") + format_number(m);
+  page.metadata.insert(page.metadata.begin(), {{"targets", o.targets}, {"misfit", format_number(r.misfit)},
+                                               {"best misfit per start", starts}});
   for (auto& row : page.biomarkers) {
     for (const auto& t : spec.targets) {
       if (t.name == row.name) row.reference = target_range(t, file);
@@ -260,10 +255,10 @@ void calibration_page(report::ReportPage& page, const CalibrateCommandOptions& o
   };
   for (const auto& t : spec.targets) {
     const double e = at(emulator, t.name);
-    std::vector<std::string> row = {t.name, target_range(t, file).text, table_cell(e), table_cell(t.misfit(e))};
+    std::vector<std::string> row = {t.name, target_range(t, file).text, format_number_or_na(e), format_number_or_na(t.misfit(e))};
     if (fom) {
       const double f = at(*fom, t.name);
-      row.insert(row.end(), {table_cell(f), table_cell(t.misfit(f)), table_cell(100.0 * (e - f) / f)});
+      row.insert(row.end(), {format_number_or_na(f), format_number_or_na(t.misfit(f)), format_number_or_na(100.0 * (e - f) / f)});
     }
     table.rows.push_back(row);
   }
@@ -272,13 +267,8 @@ void calibration_page(report::ReportPage& page, const CalibrateCommandOptions& o
                           "min))² outside (docs/emulators.md §4); the calibration minimizes their sum.",
                           {}};
   targets.tables.push_back(table);
-  auto existing = std::find_if(page.sections.begin(), page.sections.end(),
-                               [](const report::Section& sec) { return sec.heading == "Calibration targets"; });
-  if (existing != page.sections.end()) {
-    *existing = targets;
-  } else {
-    page.sections.insert(page.sections.begin(), targets);
-  }
+  page.sections.insert(page.sections.begin(), targets);
+  return page;
 }
 }  // namespace
 
@@ -293,7 +283,8 @@ int emulator_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std:
     // The emulator's run at the best parameters (output contract), and calibration.json.
     const surrogate::QueryResult q = emulator.query(r.overrides);
     RunOutput run = surrogate::query_run_output(emulator, q, o.model);
-    calibration_page(run.report, o, r, spec, q.biomarkers, nullptr);
+    const report::ReportPage query_page = run.report;
+    run.report = calibration_page(query_page, o, r, spec, q.biomarkers, nullptr);
     write_run_output(dir, run);
     std::ostringstream j;
     j << "{\n  \"misfit\": " << format_number_exact(r.misfit) << ",\n  \"evaluations\": " << r.evaluations
@@ -345,8 +336,8 @@ int emulator_calibrate(const CalibrateCommandOptions& o, std::ostream& out, std:
         }
         j << "}";
         // The page again, with the FOM's biomarkers beside the emulator's.
-        calibration_page(run.report, o, r, spec, q.biomarkers, &p.b.biomarkers);
-        write_file_atomic(dir + "/report.html", report::render_html(run.report));
+        write_file_atomic(dir + "/report.html",
+                          report::render_html(calibration_page(query_page, o, r, spec, q.biomarkers, &p.b.biomarkers)));
         if (!o.quiet) out << "verify: " << surrogate::summary_line(cmp) << " (" << dir << "/verify/compare.json)\n";
       }
     }

@@ -6,7 +6,7 @@ file(GLOB HEARTEMU_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ode/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp)
 heartemu_add_library(heartemu_core SOURCES ${HEARTEMU_CORE_SOURCES}
-  LINKS heartemu::eigen heartemu::sundials heartemu::toml)
+  LINKS heartemu::eigen heartemu::sundials heartemu::toml ${CMAKE_DL_LIBS})
 target_include_directories(heartemu_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # heartemu_io: HDF5 output (parallel HDF5 pulls in MPI headers, so it is a library of its own).

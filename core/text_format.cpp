@@ -16,6 +16,8 @@ std::string format_number(double value) {
   return buffer;
 }
 
+std::string format_number_or_na(double value) { return std::isfinite(value) ? format_number(value) : "n/a"; }
+
 std::string format_number_exact(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

@@ -9,6 +9,8 @@ namespace heartemu {
 
 /// Shortest form that reads well: up to 6 significant digits ("0.0075", "1.2e+13", "inf").
 std::string format_number(double value);
+/// format_number, or "n/a" where the value is not finite (the tables of the report pages).
+std::string format_number_or_na(double value);
 /// Round-trip exact form (17 significant digits trimmed), valid TOML/JSON ("nan" excluded).
 std::string format_number_exact(double value);
 /// A double-quoted string with backslash escapes, valid in TOML and JSON.

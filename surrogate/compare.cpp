@@ -288,36 +288,33 @@ std::string comparison_html(const Comparison& c, const std::string& title) {
                          "Relative errors |A − B| / |B| over the pairs, in %: mean and maximum. The emulator issue's "
                          "limits: 2 % on EDV, ESV, SV and pmax of both ventricles, 5 % on Qmax_AV and Qmax_PV.",
                          {}};
-  report::BarChart key{"Key biomarkers", "relative error [%]", {}, {}};
-  report::BarSeries mean{"mean", {}, {}, {}}, max{"max", {}, {}, {}};
+  // Mean and max relative error [%] per entry, the axis to at least 2 % (the tightest limit).
+  auto error_chart = [](const std::string& title, const std::string& axis,
+                        const std::vector<std::pair<std::string, const ErrorStats*>>& entries) {
+    report::BarChart chart{title, axis, {}, {}};
+    report::BarSeries mean{"mean", {}, {}, {}}, max{"max", {}, {}, {}};
+    for (const auto& [name, stats] : entries) {
+      chart.categories.push_back(name);
+      mean.values.push_back(100.0 * stats->mean_rel);
+      max.values.push_back(100.0 * stats->max_rel);
+    }
+    chart.series = {mean, max};
+    chart.axis_high = 2.0;
+    chart.clip_low = 0.0;
+    chart.clip_high = 1e300;
+    return chart;
+  };
+  std::vector<std::pair<std::string, const ErrorStats*>> key, traces;
   for (const auto& k : key_biomarkers()) {
-    const auto it = c.biomarkers.find(k);
-    if (it == c.biomarkers.end()) continue;
-    key.categories.push_back(k);
-    mean.values.push_back(100.0 * it->second.mean_rel);
-    max.values.push_back(100.0 * it->second.max_rel);
+    if (const auto it = c.biomarkers.find(k); it != c.biomarkers.end()) key.emplace_back(k, &it->second);
   }
-  key.series = {mean, max};
-  key.axis_high = 2.0;
-  key.clip_low = 0.0;
-  key.clip_high = 1e300;
-  if (!key.categories.empty()) errors.bar_charts.push_back(key);
-  report::BarChart traces{"Traces (relative L2)", "relative L2 error [%]", {}, {}};
-  report::BarSeries tmean{"mean", {}, {}, {}}, tmax{"max", {}, {}, {}};
-  for (const auto& [k, s] : c.traces) {
-    traces.categories.push_back(k);
-    tmean.values.push_back(100.0 * s.mean_rel);
-    tmax.values.push_back(100.0 * s.max_rel);
-  }
-  traces.series = {tmean, tmax};
-  traces.axis_high = 2.0;
-  traces.clip_low = 0.0;
-  traces.clip_high = 1e300;
-  if (!traces.categories.empty()) errors.bar_charts.push_back(traces);
+  for (const auto& [k, s] : c.traces) traces.emplace_back(k, &s);
+  if (!key.empty()) errors.bar_charts.push_back(error_chart("Key biomarkers", "relative error [%]", key));
+  if (!traces.empty()) errors.bar_charts.push_back(error_chart("Traces (relative L2)", "relative L2 error [%]", traces));
   report::Table table{{"biomarker", "mean abs", "max abs", "mean rel [%]", "max rel [%]"}, {}};
   for (const auto& [k, s] : c.biomarkers) {
-    auto cell = [](double v) { return std::isfinite(v) ? format_number(v) : std::string("n/a"); };
-    table.rows.push_back({k, cell(s.mean_abs), cell(s.max_abs), cell(100 * s.mean_rel), cell(100 * s.max_rel)});
+    table.rows.push_back({k, format_number_or_na(s.mean_abs), format_number_or_na(s.max_abs),
+                          format_number_or_na(100 * s.mean_rel), format_number_or_na(100 * s.max_rel)});
   }
   errors.tables.push_back(table);
   page.sections.push_back(errors);

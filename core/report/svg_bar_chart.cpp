@@ -11,11 +11,10 @@ namespace heartemu::report {
 
 namespace {
 
-std::string coord(double v) { return format_fixed(v, 2); }
+std::string coord(double v) { return svg_coordinate(v); }
 
 void write_text(std::ostringstream& out, double x, double y, const std::string& text, const std::string& attributes) {
-  out << "<text x=\"" << coord(x) << "\" y=\"" << coord(y) << "\"" << (attributes.empty() ? "" : " ") << attributes
-      << ">" << escape_html(text) << "</text>\n";
+  write_svg_text(out, x, y, text, attributes);
 }
 
 double value_at(const std::vector<double>& v, std::size_t i) {

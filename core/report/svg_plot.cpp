@@ -67,9 +67,7 @@ double text_width(const std::string& text, double font_size) {
   return 0.6 * font_size * static_cast<double>(utf8_length(text));
 }
 
-/// A coordinate in SVG user units, two decimals (a non-finite one, which only data beyond the
-/// double range could produce, becomes 0 rather than breaking the path).
-std::string coord(double value) { return format_fixed(std::isfinite(value) ? value : 0.0, 2); }
+std::string coord(double value) { return svg_coordinate(value); }
 
 /// The smallest and largest finite values of one coordinate over all points of all curves.
 struct Bounds {
@@ -176,8 +174,7 @@ Frame make_frame(const Plot& plot, const Bounds& b, const SvgOptions& o, double 
 
 void write_text(std::ostringstream& out, double x, double y, const std::string& text,
                 const std::string& attributes) {
-  out << "<text x=\"" << coord(x) << "\" y=\"" << coord(y) << "\" " << attributes << ">"
-      << escape_html(text) << "</text>\n";
+  write_svg_text(out, x, y, text, attributes);
 }
 
 void write_grid_and_ticks(std::ostringstream& out, const Frame& f, double font) {
@@ -353,6 +350,13 @@ std::string format_tick(double value, double step) {
         tidy_scientific(to_chars_string(value, std::chars_format::scientific, digits)));
   }
   return format_fixed(value, std::max(0, -step_exponent));
+}
+
+std::string svg_coordinate(double value) { return format_fixed(std::isfinite(value) ? value : 0.0, 2); }
+
+void write_svg_text(std::ostream& out, double x, double y, const std::string& text, const std::string& attributes) {
+  out << "<text x=\"" << svg_coordinate(x) << "\" y=\"" << svg_coordinate(y) << "\"" << (attributes.empty() ? "" : " ")
+      << attributes << ">" << escape_html(text) << "</text>\n";
 }
 
 std::string escape_html(const std::string& text) {

@@ -8,6 +8,7 @@
 /// embedded in an HTML5 document, whose parser places it in the SVG namespace by itself.
 
 #include <cstddef>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,13 @@ std::string format_tick(double value, double step);
 
 /// Escapes `&`, `<`, `>`, `"` and `'` so the text is safe in HTML/XML content and attributes.
 std::string escape_html(const std::string& text);
+
+/// A coordinate in SVG user units, two decimals (a non-finite one, which only data beyond the
+/// double range could produce, becomes 0 rather than breaking the path).
+std::string svg_coordinate(double value);
+
+/// `<text x y attributes>text</text>` (the text escaped), for the plots and the bar charts.
+void write_svg_text(std::ostream& out, double x, double y, const std::string& text, const std::string& attributes);
 
 /// One plotted point.
 struct Point {

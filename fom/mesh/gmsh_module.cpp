@@ -3,9 +3,9 @@
 
 #include <dlfcn.h>
 
-#include <cstdlib>
-#include <filesystem>
 #include <stdexcept>
+
+#include "core/dynamic_module.hpp"
 
 #ifndef HEARTEMU_GMSH_MODULE_PATH
 #define HEARTEMU_GMSH_MODULE_PATH ""
@@ -15,40 +15,16 @@ namespace heartemu::mesh {
 
 namespace {
 
-constexpr const char* kModuleName = "libheartemu_gmsh_module.so";
-
-std::string executable_directory() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : exe.parent_path().string();
-}
-
 const GmshGenerators& load() {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("HEARTEMU_GMSH_MODULE"); env && *env) candidates.push_back(env);
-  if (*HEARTEMU_GMSH_MODULE_PATH) candidates.push_back(HEARTEMU_GMSH_MODULE_PATH);
-  if (const std::string dir = executable_directory(); !dir.empty()) {
-    candidates.push_back(dir + "/" + kModuleName);
-    candidates.push_back(dir + "/../lib/" + kModuleName);
-  }
   std::string tried;
-  for (const auto& path : candidates) {
-    if (!std::filesystem::exists(path)) {
-      tried += "\n  " + path + ": not found";
-      continue;
-    }
-    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      tried += "\n  " + path + ": " + dlerror();
-      continue;
-    }
+  if (void* handle = open_module({"libheartemu_gmsh_module.so", "HEARTEMU_GMSH_MODULE", HEARTEMU_GMSH_MODULE_PATH}, tried)) {
     using Entry = const GmshGenerators* (*)();
     if (auto entry = reinterpret_cast<Entry>(dlsym(handle, "heartemu_gmsh_generators"))) return *entry();
-    tried += "\n  " + path + ": no entry point heartemu_gmsh_generators";
+    tried += "\n  (opened, but it has no entry point heartemu_gmsh_generators)";
   }
-  throw std::runtime_error(std::string("the gmsh module ") + kModuleName +
-                           " (mesh generation and .msh import) could not be loaded; set HEARTEMU_GMSH_MODULE to its path. Tried:" +
-                           tried);
+  throw std::runtime_error(
+      "the gmsh module libheartemu_gmsh_module.so (mesh generation and .msh import) could not be loaded; set "
+      "HEARTEMU_GMSH_MODULE to its path. Tried:" + tried);
 }
 
 }  // namespace
